@@ -1,0 +1,6 @@
+//! articheck: tells whether an articulated 3D asset (a URDF and its meshes) really works.
+//!
+//! Data flows one way: [`model`] loads a URDF and its meshes into an [`model::Asset`],
+//! [`checks`] diagnose it, [`report`] renders the findings for people and machines.
+
+pub mod mesh;
