@@ -3,4 +3,12 @@
 //! Data flows one way: [`model`] loads a URDF and its meshes into an [`model::Asset`],
 //! [`checks`] diagnose it, [`report`] renders the findings for people and machines.
 
+pub mod checks;
+pub mod cli;
+pub mod fsutil;
 pub mod mesh;
+pub mod model;
+pub mod pipeline;
+pub mod report;
+pub mod scenario;
+pub mod sweep;

@@ -46,7 +46,10 @@ impl Source {
     pub fn location(&self, offset: usize) -> Location {
         let line = self.line_starts.partition_point(|&s| s <= offset).max(1);
         let start = self.line_starts[line - 1];
-        let column = self.text[start..offset.min(self.text.len())].chars().count() + 1;
+        let column = self.text[start..offset.min(self.text.len())]
+            .chars()
+            .count()
+            + 1;
         Location {
             file: self.path.clone(),
             line,
@@ -60,9 +63,20 @@ impl Source {
 
     /// The text of the line holding `offset`, without its newline.
     pub fn line_text(&self, line: usize) -> &str {
-        let start = self.line_starts.get(line.wrapping_sub(1)).copied().unwrap_or(0);
-        let end = self.line_starts.get(line).map(|e| e - 1).unwrap_or(self.text.len());
-        self.text.get(start..end).unwrap_or("").trim_end_matches('\r')
+        let start = self
+            .line_starts
+            .get(line.wrapping_sub(1))
+            .copied()
+            .unwrap_or(0);
+        let end = self
+            .line_starts
+            .get(line)
+            .map(|e| e - 1)
+            .unwrap_or(self.text.len());
+        self.text
+            .get(start..end)
+            .unwrap_or("")
+            .trim_end_matches('\r')
     }
 }
 
@@ -75,7 +89,7 @@ mod tests {
         let s = Source::new(Path::new("a.urdf"), "ab\ncdé\nf".into());
         assert_eq!((s.location(0).line, s.location(0).column), (1, 1));
         assert_eq!((s.location(4).line, s.location(4).column), (2, 2));
-        assert_eq!((s.location(9).line, s.location(9).column), (3, 1));
+        assert_eq!((s.location(8).line, s.location(8).column), (3, 1));
         assert_eq!(s.line_text(2), "cdé");
     }
 }

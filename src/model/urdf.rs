@@ -55,11 +55,25 @@ pub struct GeometryElement {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Geometry {
-    Box { size: DVec3 },
-    Cylinder { radius: f64, length: f64 },
-    Sphere { radius: f64 },
-    Capsule { radius: f64, length: f64 },
-    Mesh { filename: String, scale: DVec3, span: Span },
+    Box {
+        size: DVec3,
+    },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
+    Sphere {
+        radius: f64,
+    },
+    Capsule {
+        radius: f64,
+        length: f64,
+    },
+    Mesh {
+        filename: String,
+        scale: DVec3,
+        span: Span,
+    },
 }
 
 /// An `<origin xyz rpy>`: translation, then fixed-axis roll-pitch-yaw (Rz·Ry·Rx).
@@ -247,6 +261,7 @@ pub fn parse(text: &str) -> (Option<Robot>, Vec<ParseIssue>) {
     let opts = roxmltree::ParsingOptions {
         allow_dtd: false,
         nodes_limit: 5_000_000,
+        ..roxmltree::ParsingOptions::default()
     };
     let doc = match roxmltree::Document::parse_with_options(text, opts) {
         Ok(d) => d,
@@ -320,7 +335,12 @@ fn offset_of(text: &str, row: usize, col: usize) -> usize {
     let mut off = 0;
     for (i, line) in text.split_inclusive('\n').enumerate() {
         if i + 1 == row {
-            return off + line.char_indices().nth(col.saturating_sub(1)).map(|(o, _)| o).unwrap_or(0);
+            return off
+                + line
+                    .char_indices()
+                    .nth(col.saturating_sub(1))
+                    .map(|(o, _)| o)
+                    .unwrap_or(0);
         }
         off += line.len();
     }
@@ -339,10 +359,14 @@ fn children<'a, 'i>(
     node: roxmltree::Node<'a, 'i>,
     name: &'static str,
 ) -> impl Iterator<Item = roxmltree::Node<'a, 'i>> {
-    node.children().filter(move |c| c.is_element() && c.tag_name().name() == name)
+    node.children()
+        .filter(move |c| c.is_element() && c.tag_name().name() == name)
 }
 
-fn child<'a, 'i>(node: roxmltree::Node<'a, 'i>, name: &'static str) -> Option<roxmltree::Node<'a, 'i>> {
+fn child<'a, 'i>(
+    node: roxmltree::Node<'a, 'i>,
+    name: &'static str,
+) -> Option<roxmltree::Node<'a, 'i>> {
     children(node, name).next()
 }
 
@@ -370,7 +394,10 @@ impl Reader {
         subject: &Subject,
     ) -> Option<Vec<f64>> {
         let raw = node.attribute(attribute)?;
-        let parsed: Option<Vec<f64>> = raw.split_whitespace().map(|t| t.parse::<f64>().ok()).collect();
+        let parsed: Option<Vec<f64>> = raw
+            .split_whitespace()
+            .map(|t| t.parse::<f64>().ok())
+            .collect();
         match parsed {
             Some(v) if v.len() == n => {
                 if v.iter().all(|x| x.is_finite()) {
@@ -412,7 +439,8 @@ impl Reader {
         attribute: &'static str,
         subject: &Subject,
     ) -> Option<f64> {
-        self.numbers(node, element, attribute, 1, subject).map(|v| v[0])
+        self.numbers(node, element, attribute, 1, subject)
+            .map(|v| v[0])
     }
 
     fn vec3(
@@ -426,7 +454,12 @@ impl Reader {
             .map(|v| DVec3::new(v[0], v[1], v[2]))
     }
 
-    fn required_name(&mut self, node: &roxmltree::Node, element: &'static str, subject: &Subject) -> String {
+    fn required_name(
+        &mut self,
+        node: &roxmltree::Node,
+        element: &'static str,
+        subject: &Subject,
+    ) -> String {
         match node.attribute("name") {
             Some(n) => n.to_string(),
             None => {
@@ -474,7 +507,9 @@ impl Reader {
         let name = self.required_name(&node, "link", &Subject::Robot);
         let subject = Subject::Link(name.clone());
         let inertial = child(node, "inertial").map(|i| self.inertial(i, &subject));
-        let visuals = children(node, "visual").map(|v| self.geometry_element(v, &subject)).collect();
+        let visuals = children(node, "visual")
+            .map(|v| self.geometry_element(v, &subject))
+            .collect();
         let collisions = children(node, "collision")
             .map(|v| self.geometry_element(v, &subject))
             .collect();
@@ -532,7 +567,11 @@ impl Reader {
         let origin = self.origin(node, subject);
         let geometry = match child(node, "geometry") {
             None => {
-                let element = if node.tag_name().name() == "visual" { "visual" } else { "collision" };
+                let element = if node.tag_name().name() == "visual" {
+                    "visual"
+                } else {
+                    "collision"
+                };
                 self.issue(
                     IssueKind::MissingChild {
                         element,
@@ -563,9 +602,18 @@ impl Reader {
             "box" => {
                 let size = self.vec3(&shape, "box", "size", subject);
                 if size.is_none() && shape.attribute("size").is_none() {
-                    self.issue(IssueKind::MissingAttribute { element: "box", attribute: "size" }, &shape, subject);
+                    self.issue(
+                        IssueKind::MissingAttribute {
+                            element: "box",
+                            attribute: "size",
+                        },
+                        &shape,
+                        subject,
+                    );
                 }
-                Some(Geometry::Box { size: size.unwrap_or_default() })
+                Some(Geometry::Box {
+                    size: size.unwrap_or_default(),
+                })
             }
             "cylinder" | "capsule" => {
                 let is_cyl = shape.tag_name().name() == "cylinder";
@@ -574,7 +622,14 @@ impl Reader {
                 let length = self.number(&shape, element, "length", subject);
                 for (attr, v) in [("radius", radius), ("length", length)] {
                     if v.is_none() && shape.attribute(attr).is_none() {
-                        self.issue(IssueKind::MissingAttribute { element, attribute: attr }, &shape, subject);
+                        self.issue(
+                            IssueKind::MissingAttribute {
+                                element,
+                                attribute: attr,
+                            },
+                            &shape,
+                            subject,
+                        );
                     }
                 }
                 let (radius, length) = (positive(radius), positive(length));
@@ -587,16 +642,34 @@ impl Reader {
             "sphere" => {
                 let radius = self.number(&shape, "sphere", "radius", subject);
                 if radius.is_none() && shape.attribute("radius").is_none() {
-                    self.issue(IssueKind::MissingAttribute { element: "sphere", attribute: "radius" }, &shape, subject);
+                    self.issue(
+                        IssueKind::MissingAttribute {
+                            element: "sphere",
+                            attribute: "radius",
+                        },
+                        &shape,
+                        subject,
+                    );
                 }
-                Some(Geometry::Sphere { radius: positive(radius) })
+                Some(Geometry::Sphere {
+                    radius: positive(radius),
+                })
             }
             "mesh" => {
                 let Some(filename) = shape.attribute("filename") else {
-                    self.issue(IssueKind::MissingAttribute { element: "mesh", attribute: "filename" }, &shape, subject);
+                    self.issue(
+                        IssueKind::MissingAttribute {
+                            element: "mesh",
+                            attribute: "filename",
+                        },
+                        &shape,
+                        subject,
+                    );
                     return None;
                 };
-                let scale = self.vec3(&shape, "mesh", "scale", subject).unwrap_or(DVec3::ONE);
+                let scale = self
+                    .vec3(&shape, "mesh", "scale", subject)
+                    .unwrap_or(DVec3::ONE);
                 Some(Geometry::Mesh {
                     filename: filename.to_string(),
                     scale,
@@ -616,7 +689,14 @@ impl Reader {
         let kind = match node.attribute("type") {
             Some(t) => JointType::parse(t),
             None => {
-                self.issue(IssueKind::MissingAttribute { element: "joint", attribute: "type" }, &node, &subject);
+                self.issue(
+                    IssueKind::MissingAttribute {
+                        element: "joint",
+                        attribute: "type",
+                    },
+                    &node,
+                    &subject,
+                );
                 JointType::Unknown(String::new())
             }
         };
@@ -628,13 +708,27 @@ impl Reader {
         let link_ref = |r: &mut Reader, tag: &'static str| -> Option<String> {
             match child(node, tag) {
                 None => {
-                    r.issue(IssueKind::MissingChild { element: "joint", child: tag }, &node, &subject);
+                    r.issue(
+                        IssueKind::MissingChild {
+                            element: "joint",
+                            child: tag,
+                        },
+                        &node,
+                        &subject,
+                    );
                     None
                 }
                 Some(c) => match c.attribute("link") {
                     Some(l) => Some(l.to_string()),
                     None => {
-                        r.issue(IssueKind::MissingAttribute { element: tag, attribute: "link" }, &c, &subject);
+                        r.issue(
+                            IssueKind::MissingAttribute {
+                                element: tag,
+                                attribute: "link",
+                            },
+                            &c,
+                            &subject,
+                        );
                         None
                     }
                 },
@@ -656,13 +750,22 @@ impl Reader {
         });
         let mimic = child(node, "mimic").and_then(|m| {
             let Some(joint) = m.attribute("joint") else {
-                self.issue(IssueKind::MissingAttribute { element: "mimic", attribute: "joint" }, &m, &subject);
+                self.issue(
+                    IssueKind::MissingAttribute {
+                        element: "mimic",
+                        attribute: "joint",
+                    },
+                    &m,
+                    &subject,
+                );
                 return None;
             };
             Some(Mimic {
                 span: span(&m),
                 joint: joint.to_string(),
-                multiplier: self.number(&m, "mimic", "multiplier", &subject).unwrap_or(1.0),
+                multiplier: self
+                    .number(&m, "mimic", "multiplier", &subject)
+                    .unwrap_or(1.0),
                 offset: self.number(&m, "mimic", "offset", &subject).unwrap_or(0.0),
             })
         });
@@ -706,7 +809,8 @@ mod tests {
         let (r, issues) = parse(bomb);
         assert!(r.is_none());
         assert!(matches!(&issues[0].kind, IssueKind::Xml(m) if m.contains("DTD")));
-        let deep = "<robot>".to_string() + &"<a>".repeat(100_000) + &"</a>".repeat(100_000) + "</robot>";
+        let deep =
+            "<robot>".to_string() + &"<a>".repeat(100_000) + &"</a>".repeat(100_000) + "</robot>";
         let (r, issues) = parse(&deep);
         assert!(r.is_none());
         assert!(matches!(&issues[0].kind, IssueKind::Xml(m) if m.contains("nested")));
@@ -719,9 +823,25 @@ mod tests {
         let robot = robot.unwrap();
         assert_eq!(robot.links[0].inertial.as_ref().unwrap().mass, Some(2.0));
         let kinds: Vec<_> = issues.iter().map(|i| &i.kind).collect();
-        assert!(kinds.iter().any(|k| matches!(k, IssueKind::MassAsAttribute)));
-        assert!(kinds.iter().any(|k| matches!(k, IssueKind::BadNumber { attribute: "xyz", .. })));
-        assert!(kinds.iter().any(|k| matches!(k, IssueKind::NonFinite { element: "axis", .. })));
+        assert!(
+            kinds
+                .iter()
+                .any(|k| matches!(k, IssueKind::MassAsAttribute))
+        );
+        assert!(kinds.iter().any(|k| matches!(
+            k,
+            IssueKind::BadNumber {
+                attribute: "xyz",
+                ..
+            }
+        )));
+        assert!(kinds.iter().any(|k| matches!(
+            k,
+            IssueKind::NonFinite {
+                element: "axis",
+                ..
+            }
+        )));
         assert!(robot.joints[0].unit_axis().is_none());
     }
 }

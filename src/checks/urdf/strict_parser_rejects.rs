@@ -1,0 +1,38 @@
+use crate::checks::prelude::*;
+
+pub static RULE: Rule = Rule {
+    code: "U008",
+    name: "strict-parser-rejects",
+    severity: Severity::Info,
+    summary: "Strict URDF readers (urdf-rs, and so rapier3d-urdf and bevy_urdf) refuse this file.",
+    why: "articheck reads leniently so it can report everything at once, but your downstream tools may not: urdf-rs requires `velocity` on every <limit> and <mass>/<inertia> children in every <inertial>. Knowing this before the simulation run saves a failed job.",
+    example: "<limit lower=\"0\" upper=\"1\"/>   <!-- urdf-rs: missing field `velocity` -->",
+    fix: "Fix the warnings articheck reports for the same elements (J005, I005, ...); the file then also loads in strict readers.",
+};
+
+pub fn run(asset: &Asset, out: &mut Sink) {
+    if asset.robot.is_none() {
+        return; // the XML/text checks already explain why nothing can read it
+    }
+    let text = asset.source.text.clone();
+    let verdict = std::panic::catch_unwind(move || {
+        urdf_rs::read_from_string(&text)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    });
+    let reason = match verdict {
+        Ok(Ok(())) => return,
+        Ok(Err(e)) => e,
+        Err(_) => "urdf-rs panicked while reading it".to_string(),
+    };
+    out.emit(
+        &RULE,
+        Subject::Robot,
+        None,
+        format!(
+            "urdf-rs refuses this file: {}",
+            reason.lines().next().unwrap_or("")
+        ),
+        None,
+    );
+}

@@ -1,0 +1,247 @@
+//! The command line: a thin layer over the library.
+
+use crate::checks::{self, Severity};
+use crate::model::LoadOptions;
+use crate::model::package::PackageMap;
+use crate::pipeline::{self, CheckOptions};
+use crate::report::{self, Gate, Status};
+use clap::{Parser, Subcommand, ValueEnum};
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+
+/// Exit codes: 0 every asset passed, 1 some asset failed, 2 the tool could not run.
+pub const EXIT_PASS: i32 = 0;
+pub const EXIT_FAIL: i32 = 1;
+pub const EXIT_USAGE: i32 = 2;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "articheck",
+    version,
+    about = "Check that an articulated asset (URDF + meshes) really works."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Diagnose URDF files (a directory is searched recursively for *.urdf).
+    Check(CheckArgs),
+    /// Print what a diagnostic code means (without a code: list every rule).
+    Explain {
+        /// A code (J004) or name (reference-outside-limits).
+        code: Option<String>,
+    },
+    /// Write procedural scenario assets with a truth.json each.
+    Gen {
+        /// Scenario kind, or `all` (see --list).
+        kind: Option<String>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// List the scenario kinds.
+        #[arg(long)]
+        list: bool,
+    },
+}
+
+#[derive(clap::Args, Debug)]
+pub struct CheckArgs {
+    /// URDF files or directories.
+    #[arg(required = true)]
+    pub paths: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Skip the collision sweep (static checks only).
+    #[arg(long)]
+    pub no_sweep: bool,
+    /// `warnings`: fail on warnings too.
+    #[arg(long, value_enum)]
+    pub deny: Option<Deny>,
+    /// Map a ROS package to a folder: --package NAME=DIR (repeatable).
+    #[arg(long = "package", value_parser = parse_package)]
+    pub packages: Vec<(String, PathBuf)>,
+    /// Refuse to read mesh files outside the asset folder.
+    #[arg(long)]
+    pub sandbox: bool,
+    /// The asset folder mesh paths must stay in (default: the folder above the URDF's).
+    #[arg(long)]
+    pub asset_root: Option<PathBuf>,
+    /// Write the report to FILE instead of standard output.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Only print failing assets and the summary (text format).
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    Text,
+    Json,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Deny {
+    Warnings,
+}
+
+fn parse_package(s: &str) -> Result<(String, PathBuf), String> {
+    let (name, dir) = s
+        .split_once('=')
+        .ok_or_else(|| format!("expected NAME=DIR, got `{s}`"))?;
+    if name.is_empty() || dir.is_empty() {
+        return Err(format!("expected NAME=DIR, got `{s}`"));
+    }
+    Ok((name.to_string(), PathBuf::from(dir)))
+}
+
+pub fn run(cli: Cli) -> i32 {
+    match cli.command {
+        Command::Check(args) => check(args),
+        Command::Explain { code } => explain(code.as_deref()),
+        Command::Gen {
+            kind,
+            out,
+            seed,
+            list,
+        } => gen_scenarios(kind.as_deref(), out, seed, list),
+    }
+}
+
+fn use_color() -> bool {
+    std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()) && std::io::stdout().is_terminal()
+}
+
+fn check(args: CheckArgs) -> i32 {
+    let files = match pipeline::collect_urdfs(&args.paths) {
+        Ok(f) if f.is_empty() => {
+            eprintln!("articheck: no .urdf files found under the given paths");
+            return EXIT_USAGE;
+        }
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("articheck: {e}\n  hint: pass a .urdf file or a directory containing some");
+            return EXIT_USAGE;
+        }
+    };
+    let options = CheckOptions {
+        load: LoadOptions {
+            packages: PackageMap::from_env(args.packages.clone()),
+            sandbox: args.sandbox,
+            asset_root: args.asset_root.clone(),
+        },
+        gate: Gate {
+            fail_at: if args.deny == Some(Deny::Warnings) {
+                Severity::Warning
+            } else {
+                Severity::Error
+            },
+        },
+        sweep: !args.no_sweep,
+    };
+    let reports: Vec<_> = files
+        .iter()
+        .map(|f| pipeline::check_file(f, &options))
+        .collect();
+    let rendered = match args.format {
+        Format::Json => report::json::render(&reports),
+        Format::Text => {
+            let style = report::text::Style {
+                color: args.output.is_none() && use_color(),
+                snippets: true,
+            };
+            let line = |p: &std::path::Path, n: usize| {
+                std::fs::read_to_string(p)
+                    .ok()
+                    .and_then(|t| t.lines().nth(n - 1).map(str::to_string))
+            };
+            let mut s = String::new();
+            for r in reports
+                .iter()
+                .filter(|r| !args.quiet || r.status != Status::Pass)
+            {
+                s.push_str(&report::text::render(r, style, &line));
+            }
+            s.push_str(&report::text::summary(&reports));
+            s
+        }
+    };
+    if let Err(e) = emit(&rendered, args.output.as_ref()) {
+        eprintln!("articheck: cannot write the report: {e}");
+        return EXIT_USAGE;
+    }
+    if reports.iter().any(|r| r.status != Status::Pass) {
+        EXIT_FAIL
+    } else {
+        EXIT_PASS
+    }
+}
+
+fn emit(text: &str, output: Option<&PathBuf>) -> std::io::Result<()> {
+    match output {
+        Some(p) => crate::fsutil::write_atomic(p, text.as_bytes()),
+        None => {
+            let mut out = std::io::stdout().lock();
+            out.write_all(text.as_bytes())?;
+            out.flush()
+        }
+    }
+}
+
+fn explain(code: Option<&str>) -> i32 {
+    match code {
+        None => {
+            for r in checks::all_rules() {
+                println!(
+                    "{}  {:<34} {:<8} {}",
+                    r.code,
+                    r.name,
+                    r.severity.name(),
+                    r.summary
+                );
+            }
+            EXIT_PASS
+        }
+        Some(c) => match checks::find_rule(c) {
+            Some(r) => {
+                print!("{}", r.explain());
+                EXIT_PASS
+            }
+            None => {
+                eprintln!("articheck: no rule `{c}`\n  hint: `articheck explain` lists every code");
+                EXIT_USAGE
+            }
+        },
+    }
+}
+
+fn gen_scenarios(kind: Option<&str>, out: Option<PathBuf>, seed: u64, list: bool) -> i32 {
+    if list {
+        for k in crate::scenario::KINDS {
+            println!("{:<24} {}", k.name, k.summary);
+        }
+        return EXIT_PASS;
+    }
+    let (Some(kind), Some(out)) = (kind, out) else {
+        eprintln!(
+            "articheck: gen needs a KIND and --out DIR\n  hint: `articheck gen --list` shows the kinds; `articheck gen all --out scenarios`"
+        );
+        return EXIT_USAGE;
+    };
+    match crate::scenario::generate(kind, &out, seed) {
+        Ok(written) => {
+            for w in written {
+                println!("{}", w.display());
+            }
+            EXIT_PASS
+        }
+        Err(e) => {
+            eprintln!("articheck: {e}");
+            EXIT_USAGE
+        }
+    }
+}

@@ -1,0 +1,309 @@
+//! An asset: the URDF, its parsed model, the kinematic tree and every referenced mesh.
+
+use super::kinematics::Kinematics;
+use super::package::{PackageMap, ResolveError, is_inside};
+use super::source::{Location, Source, Span};
+use super::urdf::{self, Geometry, GeometryElement, GeometryRole, ParseIssue, Robot};
+use crate::mesh::{self, LoadedMesh, MeshError, TriMesh, primitive};
+use glam::{Affine3A, DVec3, Vec3};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+#[derive(Clone, Debug, Default)]
+pub struct LoadOptions {
+    pub packages: PackageMap,
+    /// Refuse to read mesh files outside the asset root.
+    pub sandbox: bool,
+    /// Mesh paths resolving outside this folder are reported; defaults to the parent
+    /// of the URDF's folder, which admits the ROS `urdf/` + `meshes/` layout.
+    pub asset_root: Option<PathBuf>,
+}
+
+/// One `<visual>` or `<collision>` element's geometry, resolved and loaded.
+#[derive(Clone, Debug)]
+pub struct LinkGeometry {
+    pub link: usize,
+    pub role: GeometryRole,
+    /// Index among the link's visuals or collisions.
+    pub element: usize,
+    pub span: Span,
+    pub source: GeometrySource,
+    /// Triangles in the link frame (origin and scale applied); `None` when the
+    /// geometry could not be obtained.
+    pub mesh: Option<Arc<TriMesh>>,
+}
+
+#[derive(Clone, Debug)]
+pub enum GeometrySource {
+    Primitive,
+    Mesh {
+        filename: String,
+        span: Span,
+        scale: DVec3,
+        resolved: Result<PathBuf, ResolveError>,
+        /// The file lies outside the asset root.
+        escapes: bool,
+        /// `None` when not attempted (unresolved, or refused by the sandbox).
+        loaded: Option<Result<Arc<LoadedMesh>, MeshError>>,
+    },
+}
+
+#[derive(Clone, Debug)]
+pub struct Asset {
+    pub path: PathBuf,
+    pub asset_root: PathBuf,
+    pub sandbox: bool,
+    pub source: Source,
+    pub robot: Option<Robot>,
+    pub issues: Vec<ParseIssue>,
+    pub kinematics: Option<Kinematics>,
+    pub geometry: Vec<LinkGeometry>,
+}
+
+/// The URDF itself could not be read (missing, a directory, permission denied).
+#[derive(Debug)]
+pub struct LoadError {
+    pub path: PathBuf,
+    pub reason: String,
+}
+
+impl std::fmt::Display for LoadError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.path.display(), self.reason)
+    }
+}
+
+impl std::error::Error for LoadError {}
+
+impl Asset {
+    pub fn load(path: &Path, options: &LoadOptions) -> Result<Asset, LoadError> {
+        let bytes = std::fs::read(path).map_err(|e| LoadError {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
+        Ok(Asset::from_bytes(path, &bytes, options))
+    }
+
+    pub fn from_bytes(path: &Path, bytes: &[u8], options: &LoadOptions) -> Asset {
+        let (text, not_text) = decode(bytes);
+        let (robot, mut issues) = match &not_text {
+            Some(reason) => (
+                None,
+                vec![ParseIssue {
+                    kind: urdf::IssueKind::NotText(reason.clone()),
+                    span: Span::default(),
+                    subject: super::Subject::Robot,
+                }],
+            ),
+            None => urdf::parse(&text),
+        };
+        issues.sort_by_key(|i| i.span.start);
+        let urdf_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let asset_root = options.asset_root.clone().unwrap_or_else(|| {
+            urdf_dir
+                .parent()
+                .filter(|p| !p.as_os_str().is_empty())
+                .unwrap_or(&urdf_dir)
+                .to_path_buf()
+        });
+        let kinematics = robot.as_ref().map(Kinematics::build);
+        let mut asset = Asset {
+            path: path.to_path_buf(),
+            asset_root,
+            sandbox: options.sandbox,
+            source: Source::new(path, text),
+            robot,
+            issues,
+            kinematics,
+            geometry: Vec::new(),
+        };
+        asset.geometry = asset.load_geometry(&urdf_dir, options);
+        asset
+    }
+
+    pub fn location(&self, span: Span) -> Location {
+        self.source.span_location(span)
+    }
+
+    fn load_geometry(&self, urdf_dir: &Path, options: &LoadOptions) -> Vec<LinkGeometry> {
+        let Some(robot) = &self.robot else {
+            return Vec::new();
+        };
+        let mut cache: HashMap<PathBuf, Result<Arc<LoadedMesh>, MeshError>> = HashMap::new();
+        let mut out = Vec::new();
+        for (li, link) in robot.links.iter().enumerate() {
+            let roles = [
+                (GeometryRole::Visual, &link.visuals),
+                (GeometryRole::Collision, &link.collisions),
+            ];
+            for (role, elements) in roles {
+                for (ei, el) in elements.iter().enumerate() {
+                    if let Some(g) =
+                        self.element_geometry(li, role, ei, el, urdf_dir, options, &mut cache)
+                    {
+                        out.push(g);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn element_geometry(
+        &self,
+        link: usize,
+        role: GeometryRole,
+        element: usize,
+        el: &GeometryElement,
+        urdf_dir: &Path,
+        options: &LoadOptions,
+        cache: &mut HashMap<PathBuf, Result<Arc<LoadedMesh>, MeshError>>,
+    ) -> Option<LinkGeometry> {
+        let geometry = el.geometry.as_ref()?;
+        let origin = el.origin.to_affine();
+        let (source, local, scale) = match geometry {
+            Geometry::Mesh {
+                filename,
+                scale,
+                span,
+            } => {
+                let resolved = options.packages.resolve(filename, urdf_dir);
+                let is_package = filename.trim_start().starts_with("package://");
+                let escapes = resolved
+                    .as_ref()
+                    .is_ok_and(|p| !is_package && !is_inside(p, &self.asset_root));
+                let loaded = match &resolved {
+                    Ok(p) if !(escapes && options.sandbox) => Some(
+                        cache
+                            .entry(p.clone())
+                            .or_insert_with(|| mesh::load(p).map(Arc::new))
+                            .clone(),
+                    ),
+                    _ => None,
+                };
+                let local = loaded
+                    .as_ref()
+                    .and_then(|l| l.as_ref().ok())
+                    .map(|l| l.mesh.clone());
+                let source = GeometrySource::Mesh {
+                    filename: filename.clone(),
+                    span: *span,
+                    scale: *scale,
+                    resolved,
+                    escapes,
+                    loaded,
+                };
+                (source, local, *scale)
+            }
+            Geometry::Box { size } => (
+                GeometrySource::Primitive,
+                Some(primitive::cuboid(size.as_vec3())),
+                DVec3::ONE,
+            ),
+            Geometry::Cylinder { radius, length } => (
+                GeometrySource::Primitive,
+                Some(primitive::cylinder(*radius as f32, *length as f32)),
+                DVec3::ONE,
+            ),
+            Geometry::Sphere { radius } => (
+                GeometrySource::Primitive,
+                Some(primitive::sphere(*radius as f32)),
+                DVec3::ONE,
+            ),
+            Geometry::Capsule { radius, length } => (
+                GeometrySource::Primitive,
+                Some(primitive::capsule(*radius as f32, *length as f32)),
+                DVec3::ONE,
+            ),
+        };
+        let mesh = local.map(|m| {
+            let t = origin * glam::DAffine3::from_scale(scale);
+            Arc::new(m.transformed(&to_f32(&t)))
+        });
+        Some(LinkGeometry {
+            link,
+            role,
+            element,
+            span: el.span,
+            source,
+            mesh,
+        })
+    }
+
+    /// Geometry of `link` in `role`, in the link frame.
+    pub fn link_geometry(
+        &self,
+        link: usize,
+        role: GeometryRole,
+    ) -> impl Iterator<Item = &LinkGeometry> {
+        self.geometry
+            .iter()
+            .filter(move |g| g.link == link && g.role == role)
+    }
+
+    /// The link's collision geometry, or its visual geometry when it has no
+    /// collision elements (`true` in the second field then).
+    pub fn collision_mesh(&self, link: usize) -> (TriMesh, bool) {
+        let has_collision = self
+            .link_geometry(link, GeometryRole::Collision)
+            .next()
+            .is_some();
+        let role = if has_collision {
+            GeometryRole::Collision
+        } else {
+            GeometryRole::Visual
+        };
+        let mut m = TriMesh::default();
+        for g in self.link_geometry(link, role) {
+            if let Some(mesh) = &g.mesh {
+                m.append(mesh);
+            }
+        }
+        let from_visual = !has_collision && !m.is_empty();
+        (m, from_visual)
+    }
+
+    pub fn link_mesh(&self, link: usize, role: GeometryRole) -> TriMesh {
+        let mut m = TriMesh::default();
+        for g in self.link_geometry(link, role) {
+            if let Some(mesh) = &g.mesh {
+                m.append(mesh);
+            }
+        }
+        m
+    }
+}
+
+pub fn to_f32(t: &glam::DAffine3) -> Affine3A {
+    Affine3A::from_mat3_translation(t.matrix3.as_mat3(), t.translation.as_vec3())
+}
+
+/// Applies `t` to a point in double precision (for poses built in f64).
+pub fn transform_point(t: &glam::DAffine3, p: Vec3) -> Vec3 {
+    t.transform_point3(p.as_dvec3()).as_vec3()
+}
+
+/// The text, and why it is not usable text if it is not.
+fn decode(bytes: &[u8]) -> (String, Option<String>) {
+    if let Some(pos) = bytes.iter().position(|&b| b == 0) {
+        return (
+            String::new(),
+            Some(format!(
+                "binary data (a NUL byte at offset {pos}); this is not an XML text file"
+            )),
+        );
+    }
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    match std::str::from_utf8(bytes) {
+        Ok(s) => (s.to_string(), None),
+        Err(e) => (
+            String::from_utf8_lossy(bytes).into_owned(),
+            Some(format!(
+                "not valid UTF-8 (invalid byte at offset {}); URDF files must be UTF-8 text",
+                e.valid_up_to()
+            )),
+        ),
+    }
+}

@@ -1,0 +1,335 @@
+//! The kinematic tree and forward kinematics.
+//!
+//! Built leniently: joints that name unknown links, second parents and cycles are
+//! left out (the structure checks report them), so FK still poses every link that
+//! hangs off a root. Values are per joint index; fixed joints ignore theirs and
+//! mimic followers take `multiplier * leader + offset`.
+
+use super::urdf::{JointType, Robot};
+use glam::{DAffine3, DVec3};
+use std::collections::HashMap;
+
+#[derive(Clone, Debug)]
+pub struct KinJoint {
+    pub name: String,
+    pub kind: JointType,
+    pub parent: usize,
+    pub child: usize,
+    pub origin: DAffine3,
+    /// Unit axis; `None` when the declared axis is zero or non-finite (the joint
+    /// then does not move).
+    pub axis: Option<DVec3>,
+    /// Declared limits when usable for motion (finite and lower <= upper).
+    pub limits: Option<(f64, f64)>,
+    /// `(leader joint, multiplier, offset)` after following mimic chains to a joint
+    /// that is not itself a follower.
+    pub mimic: Option<(usize, f64, f64)>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Kinematics {
+    pub link_names: Vec<String>,
+    pub link_index: HashMap<String, usize>,
+    pub joint_index: HashMap<String, usize>,
+    /// Joints in robot order; `None` where the joint could not join the tree.
+    pub joints: Vec<Option<KinJoint>>,
+    pub parent_joint: Vec<Option<usize>>,
+    pub child_joints: Vec<Vec<usize>>,
+    pub roots: Vec<usize>,
+    /// Tree joints, parents before children.
+    pub order: Vec<usize>,
+}
+
+impl Kinematics {
+    pub fn build(robot: &Robot) -> Kinematics {
+        let mut link_index = HashMap::new();
+        for (i, l) in robot.links.iter().enumerate() {
+            link_index.entry(l.name.clone()).or_insert(i);
+        }
+        let mut joint_index = HashMap::new();
+        for (i, j) in robot.joints.iter().enumerate() {
+            joint_index.entry(j.name.clone()).or_insert(i);
+        }
+        let n = robot.links.len();
+        let mut parent_joint: Vec<Option<usize>> = vec![None; n];
+        let mut child_joints = vec![Vec::new(); n];
+        let mut joints: Vec<Option<KinJoint>> = Vec::with_capacity(robot.joints.len());
+        for (ji, j) in robot.joints.iter().enumerate() {
+            let ends = j
+                .parent
+                .as_ref()
+                .and_then(|p| link_index.get(p))
+                .zip(j.child.as_ref().and_then(|c| link_index.get(c)));
+            let Some((&p, &c)) = ends else {
+                joints.push(None);
+                continue;
+            };
+            let first_index = joint_index.get(&j.name) == Some(&ji);
+            if p == c || parent_joint[c].is_some() || !first_index {
+                joints.push(None);
+                continue;
+            }
+            parent_joint[c] = Some(ji);
+            child_joints[p].push(ji);
+            let limits = j
+                .declared_limits()
+                .filter(|(l, u)| l.is_finite() && u.is_finite() && l <= u);
+            joints.push(Some(KinJoint {
+                name: j.name.clone(),
+                kind: j.kind.clone(),
+                parent: p,
+                child: c,
+                origin: j.origin.to_affine(),
+                axis: j.unit_axis(),
+                limits,
+                mimic: None,
+            }));
+        }
+        let roots: Vec<usize> = (0..n).filter(|&l| parent_joint[l].is_none()).collect();
+        let mut order = Vec::new();
+        let mut stack: Vec<usize> = roots.iter().rev().copied().collect();
+        while let Some(l) = stack.pop() {
+            for &ji in child_joints[l].iter().rev() {
+                order.push(ji);
+                if let Some(j) = &joints[ji] {
+                    stack.push(j.child);
+                }
+            }
+        }
+        // Joints on a cycle are never reached from a root: drop them from the tree.
+        let reached: std::collections::HashSet<usize> = order.iter().copied().collect();
+        for (ji, j) in joints.iter_mut().enumerate() {
+            if j.is_some() && !reached.contains(&ji) {
+                *j = None;
+            }
+        }
+        // The traversal above pushed children in reverse; restore parent-first order
+        // within siblings for readable output while keeping parents first.
+        let mut kin = Kinematics {
+            link_names: robot.links.iter().map(|l| l.name.clone()).collect(),
+            link_index,
+            joint_index,
+            joints,
+            parent_joint,
+            child_joints,
+            roots,
+            order,
+        };
+        kin.resolve_mimics(robot);
+        kin
+    }
+
+    fn resolve_mimics(&mut self, robot: &Robot) {
+        let direct: Vec<Option<(usize, f64, f64)>> = robot
+            .joints
+            .iter()
+            .map(|j| {
+                let m = j.mimic.as_ref()?;
+                let leader = *self.joint_index.get(&m.joint)?;
+                Some((leader, m.multiplier, m.offset))
+            })
+            .collect();
+        for ji in 0..robot.joints.len() {
+            let mut resolved = direct[ji];
+            let mut seen = vec![ji];
+            // Compose chains: q_j = m1 * (m2 * q_l + o2) + o1.
+            while let Some((leader, m, o)) = resolved {
+                let Some((next, m2, o2)) = direct[leader] else {
+                    break;
+                };
+                if seen.contains(&leader) {
+                    resolved = None; // a loop: the follower stays where it is
+                    break;
+                }
+                seen.push(leader);
+                resolved = Some((next, m * m2, m * o2 + o));
+            }
+            if let Some(Some(j)) = self.joints.get_mut(ji) {
+                j.mimic = resolved.filter(|&(l, ..)| l != ji);
+            }
+        }
+    }
+
+    pub fn joint(&self, name: &str) -> Option<&KinJoint> {
+        self.joints.get(*self.joint_index.get(name)?)?.as_ref()
+    }
+
+    /// The value every joint takes when the independent joints take `q`
+    /// (followers are overwritten from their leaders).
+    pub fn resolve(&self, q: &[f64]) -> Vec<f64> {
+        let mut out = q.to_vec();
+        out.resize(self.joints.len(), 0.0);
+        for (ji, j) in self.joints.iter().enumerate() {
+            if let Some((leader, m, o)) = j.as_ref().and_then(|j| j.mimic) {
+                out[ji] = m * q.get(leader).copied().unwrap_or(0.0) + o;
+            }
+        }
+        out
+    }
+
+    /// The motion a joint applies at value `q`, in its own frame.
+    pub fn motion(joint: &KinJoint, q: f64) -> DAffine3 {
+        match (&joint.kind, joint.axis) {
+            (JointType::Revolute | JointType::Continuous, Some(a)) => {
+                DAffine3::from_axis_angle(a, q)
+            }
+            (JointType::Prismatic, Some(a)) => DAffine3::from_translation(a * q),
+            _ => DAffine3::IDENTITY,
+        }
+    }
+
+    /// World pose of every link for independent joint values `q` (mimics applied);
+    /// `None` for links not attached to a root (cycles).
+    pub fn link_poses(&self, q: &[f64]) -> Vec<Option<DAffine3>> {
+        let values = self.resolve(q);
+        let mut poses = vec![None; self.link_names.len()];
+        for &r in &self.roots {
+            poses[r] = Some(DAffine3::IDENTITY);
+        }
+        for &ji in &self.order {
+            let Some(j) = &self.joints[ji] else { continue };
+            if let Some(parent) = poses[j.parent] {
+                poses[j.child] = Some(parent * j.origin * Self::motion(j, values[ji]));
+            }
+        }
+        poses
+    }
+
+    /// The reference pose: every independent joint at 0, clamped into its limits.
+    /// Returns the values and the indices of the joints that had to be clamped.
+    pub fn reference(&self) -> (Vec<f64>, Vec<usize>) {
+        let mut q = vec![0.0; self.joints.len()];
+        let mut clamped = Vec::new();
+        for (ji, j) in self.joints.iter().enumerate() {
+            let Some(j) = j else { continue };
+            if j.mimic.is_some() || !matches!(j.kind, JointType::Revolute | JointType::Prismatic) {
+                continue;
+            }
+            if let Some((lo, hi)) = j.limits
+                && !(lo..=hi).contains(&0.0)
+            {
+                q[ji] = 0.0f64.clamp(lo, hi);
+                clamped.push(ji);
+            }
+        }
+        (self.resolve(&q), clamped)
+    }
+
+    /// Every link below (and including) `link`.
+    pub fn subtree(&self, link: usize) -> Vec<usize> {
+        let mut out = vec![link];
+        let mut i = 0;
+        while i < out.len() {
+            for &ji in &self.child_joints[out[i]] {
+                if let Some(j) = &self.joints[ji] {
+                    out.push(j.child);
+                }
+            }
+            i += 1;
+        }
+        out
+    }
+
+    /// Joints whose value follows `leader` (directly or through a chain).
+    pub fn followers(&self, leader: usize) -> Vec<usize> {
+        self.joints
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| {
+                j.as_ref()
+                    .and_then(|j| j.mimic)
+                    .is_some_and(|(l, ..)| l == leader)
+            })
+            .map(|(i, _)| i)
+            .collect()
+    }
+
+    /// Links that move when independent joint `ji` moves: its child's subtree plus
+    /// the subtrees of its mimic followers.
+    pub fn moving_links(&self, ji: usize) -> Vec<usize> {
+        let mut links = Vec::new();
+        for j in std::iter::once(ji).chain(self.followers(ji)) {
+            if let Some(kj) = &self.joints[j] {
+                for l in self.subtree(kj.child) {
+                    if !links.contains(&l) {
+                        links.push(l);
+                    }
+                }
+            }
+        }
+        links
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::urdf::parse;
+
+    fn kin(text: &str) -> Kinematics {
+        Kinematics::build(&parse(text).0.unwrap())
+    }
+
+    #[test]
+    fn poses_a_chain_with_origin_then_motion() {
+        let k = kin(
+            r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
+            <joint name="j1" type="revolute"><parent link="a"/><child link="b"/>
+              <origin xyz="1 0 0" rpy="0 0 0"/><axis xyz="0 0 2"/><limit lower="-1" upper="1"/></joint>
+            <joint name="j2" type="prismatic"><parent link="b"/><child link="c"/>
+              <origin xyz="0 1 0"/><axis xyz="1 0 0"/><limit lower="0" upper="1"/></joint></robot>"#,
+        );
+        let q = [std::f64::consts::FRAC_PI_2, 0.5];
+        let poses = k.link_poses(&q);
+        let c = poses[2].unwrap().translation;
+        // b sits at (1,0,0) rotated 90° about z; c is 1 along b's y and 0.5 along b's x.
+        assert!((c - DVec3::new(0.0, 0.5, 0.0)).length() < 1e-12, "{c}");
+    }
+
+    #[test]
+    fn mimic_followers_take_leader_values_and_loops_do_not_hang() {
+        let k = kin(
+            r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
+            <joint name="l" type="revolute"><parent link="a"/><child link="b"/><limit lower="0" upper="1"/></joint>
+            <joint name="f" type="revolute"><parent link="a"/><child link="c"/><limit lower="0" upper="1"/>
+              <mimic joint="l" multiplier="-2" offset="0.1"/></joint></robot>"#,
+        );
+        let v = k.resolve(&[0.25, 9.0]);
+        assert!((v[1] - (-0.4)).abs() < 1e-12);
+        assert_eq!(k.moving_links(0), vec![1, 2]);
+        let looped = kin(
+            r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
+            <joint name="x" type="revolute"><parent link="a"/><child link="b"/><mimic joint="y"/></joint>
+            <joint name="y" type="revolute"><parent link="a"/><child link="c"/><mimic joint="x"/></joint></robot>"#,
+        );
+        assert!(
+            looped
+                .joints
+                .iter()
+                .all(|j| j.as_ref().unwrap().mimic.is_none())
+        );
+    }
+
+    #[test]
+    fn reference_clamps_zero_into_limits() {
+        let k = kin(r#"<robot name="r"><link name="a"/><link name="b"/>
+            <joint name="cap" type="prismatic"><parent link="a"/><child link="b"/><limit lower="-0.108" upper="-0.008"/></joint></robot>"#);
+        let (q, clamped) = k.reference();
+        assert_eq!(q, vec![-0.008]);
+        assert_eq!(clamped, vec![0]);
+    }
+
+    #[test]
+    fn cycles_and_second_parents_leave_the_rest_posed() {
+        let k = kin(
+            r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/><link name="d"/>
+            <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+            <joint name="cb" type="fixed"><parent link="c"/><child link="b"/></joint>
+            <joint name="cd" type="fixed"><parent link="c"/><child link="d"/></joint>
+            <joint name="dc" type="fixed"><parent link="d"/><child link="c"/></joint></robot>"#,
+        );
+        let poses = k.link_poses(&[]);
+        assert!(poses[0].is_some() && poses[1].is_some());
+        assert!(poses[2].is_none() && poses[3].is_none());
+    }
+}

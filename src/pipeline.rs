@@ -1,0 +1,78 @@
+//! One asset from path to report: load, diagnose, (sweep), report.
+
+use crate::checks;
+use crate::model::{Asset, LoadOptions};
+use crate::report::{AssetReport, Gate, Timing};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Clone, Debug, Default)]
+pub struct CheckOptions {
+    pub load: LoadOptions,
+    pub gate: Gate,
+    pub sweep: bool,
+}
+
+/// Checks one URDF. Never fails: an unreadable file becomes an `error` report.
+pub fn check_file(path: &Path, options: &CheckOptions) -> AssetReport {
+    let t0 = Instant::now();
+    let asset = match Asset::load(path, &options.load) {
+        Ok(a) => a,
+        Err(e) => {
+            return AssetReport::error(
+                path.to_path_buf(),
+                format!("cannot read the URDF: {}", e.reason),
+            );
+        }
+    };
+    let t_load = t0.elapsed();
+    let diagnostics = checks::run_all(&asset);
+    let t_checks = t0.elapsed() - t_load;
+    let timing = Timing {
+        load: ms(t_load),
+        checks: ms(t_checks),
+        sweep: 0.0,
+        total: ms(t0.elapsed()),
+    };
+    AssetReport::new(&asset, diagnostics, options.gate, timing)
+}
+
+fn ms(d: std::time::Duration) -> f64 {
+    (d.as_secs_f64() * 1e6).round() / 1e3
+}
+
+/// Expands the command line's paths: files as given, directories searched
+/// recursively for `*.urdf` (any case), sorted so reports are reproducible.
+/// Symlinked directories are not followed, so links cannot loop.
+pub fn collect_urdfs(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+    let mut out = Vec::new();
+    for p in paths {
+        let meta = std::fs::metadata(p).map_err(|e| format!("{}: {e}", p.display()))?;
+        if meta.is_dir() {
+            let before = out.len();
+            walk(p, &mut out);
+            out[before..].sort();
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let Ok(ft) = e.file_type() else { continue };
+        let path = e.path();
+        if ft.is_dir() {
+            walk(&path, out);
+        } else if path
+            .extension()
+            .is_some_and(|x| x.eq_ignore_ascii_case("urdf"))
+        {
+            out.push(path);
+        }
+    }
+}

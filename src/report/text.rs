@@ -1,0 +1,128 @@
+//! The human report: a link tree like check_urdf's, then rustc-style diagnostics.
+
+use super::{AssetReport, Status};
+use crate::checks::{Diagnostic, Severity};
+use std::fmt::Write;
+
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Style {
+    pub color: bool,
+    /// Source lines under each diagnostic.
+    pub snippets: bool,
+}
+
+impl Style {
+    fn paint(&self, code: &str, s: &str) -> String {
+        if self.color {
+            format!("\x1b[{code}m{s}\x1b[0m")
+        } else {
+            s.to_string()
+        }
+    }
+}
+
+fn severity_style(s: Severity) -> &'static str {
+    match s {
+        Severity::Error => "1;31",
+        Severity::Warning => "1;33",
+        Severity::Info => "1;36",
+    }
+}
+
+/// `sources` gives the text of a line of a file, for snippets.
+pub fn render(
+    report: &AssetReport,
+    style: Style,
+    source_line: &dyn Fn(&std::path::Path, usize) -> Option<String>,
+) -> String {
+    let mut out = String::new();
+    let status = match report.status {
+        Status::Pass => style.paint("1;32", "PASS"),
+        Status::Fail => style.paint("1;31", "FAIL"),
+        Status::Error => style.paint("1;31", "ERROR"),
+    };
+    let _ = writeln!(out, "{} {}", status, report.asset.display());
+    if !report.tree.is_empty() {
+        let movable = report.joints.iter().filter(|j| j.kind != "fixed").count();
+        let tris: usize = report
+            .links
+            .iter()
+            .map(|l| l.collision_triangles.max(l.visual_triangles))
+            .sum();
+        let _ = writeln!(
+            out,
+            "  robot `{}`: {} links, {} joints ({} movable), {} triangles",
+            report.robot.as_deref().unwrap_or(""),
+            report.links.len(),
+            report.joints.len(),
+            movable,
+            tris
+        );
+        for line in &report.tree {
+            let indent = "  ".repeat(line.depth + 1);
+            match &line.joint {
+                None => {
+                    let _ = writeln!(out, "  {indent}{}", line.link);
+                }
+                Some((j, kind)) => {
+                    let _ = writeln!(out, "  {indent}└─ {} [{j}: {kind}]", line.link);
+                }
+            }
+        }
+    }
+    for d in &report.diagnostics {
+        out.push_str(&diagnostic(d, style, source_line));
+    }
+    let _ = writeln!(
+        out,
+        "  {} error(s), {} warning(s), {} info; {:.1} ms\n",
+        report.count(Severity::Error),
+        report.count(Severity::Warning),
+        report.count(Severity::Info),
+        report.timing_ms.total
+    );
+    out
+}
+
+pub fn diagnostic(
+    d: &Diagnostic,
+    style: Style,
+    source_line: &dyn Fn(&std::path::Path, usize) -> Option<String>,
+) -> String {
+    let mut out = String::new();
+    let head = format!("{}[{}]", d.severity.name(), d.code);
+    let _ = writeln!(
+        out,
+        "{} {}: {}",
+        style.paint(severity_style(d.severity), &head),
+        d.name,
+        d.message
+    );
+    if let Some(loc) = &d.location {
+        let _ = writeln!(out, "  --> {loc}");
+        if style.snippets
+            && let Some(text) = source_line(&loc.file, loc.line)
+        {
+            let n = loc.line.to_string();
+            let pad = " ".repeat(n.len());
+            let shown: String = text.trim_end().chars().take(160).collect();
+            let _ = writeln!(out, "  {pad} |\n  {n} | {shown}\n  {pad} |");
+        }
+    }
+    if let Some(h) = &d.hint {
+        let _ = writeln!(out, "  = hint: {h}");
+    }
+    out
+}
+
+/// One line per asset and the totals, for batches.
+pub fn summary(reports: &[AssetReport]) -> String {
+    let count = |s: Status| reports.iter().filter(|r| r.status == s).count();
+    format!(
+        "{} asset(s): {} pass, {} fail, {} error\n",
+        reports.len(),
+        count(Status::Pass),
+        count(Status::Fail),
+        count(Status::Error)
+    )
+}

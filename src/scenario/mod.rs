@@ -1,0 +1,81 @@
+//! Procedural scenario assets whose truth is known in closed form (`articheck gen`).
+
+pub mod broken;
+pub mod builder;
+pub mod cabinet;
+
+use std::path::{Path, PathBuf};
+
+pub struct Kind {
+    pub name: &'static str,
+    pub summary: &'static str,
+}
+
+pub static KINDS: &[Kind] = &[
+    Kind {
+        name: "cabinet_door",
+        summary: "cabinet whose hinged door hits a side wall at a known angle",
+    },
+    Kind {
+        name: "cabinet_drawer",
+        summary: "cabinet whose drawer hits the back panel at a known travel",
+    },
+    Kind {
+        name: "broken",
+        summary: "one deliberately broken URDF per diagnostic code, plus hostile inputs",
+    },
+    Kind {
+        name: "all",
+        summary: "every kind above, at the default scale",
+    },
+];
+
+/// Writes scenario `kind` under `out`; returns the URDFs written.
+pub fn generate(kind: &str, out: &Path, seed: u64) -> Result<Vec<PathBuf>, String> {
+    let io = |e: std::io::Error| format!("cannot write under {}: {e}", out.display());
+    let one = |(spec, truth): (builder::AssetSpec, serde_json::Value),
+               dir: &str|
+     -> Result<Vec<PathBuf>, String> {
+        spec.write(&out.join(dir), &truth)
+            .map(|p| vec![p])
+            .map_err(io)
+    };
+    match kind {
+        "cabinet_door" => one(cabinet::door(1.0, seed, "cabinet_door"), "cabinet_door"),
+        "cabinet_drawer" => one(
+            cabinet::drawer(1.0, seed, "cabinet_drawer"),
+            "cabinet_drawer",
+        ),
+        "broken" => broken::write_all(&out.join("broken")).map_err(io),
+        "all" => {
+            let mut v = Vec::new();
+            for k in KINDS.iter().filter(|k| k.name != "all") {
+                v.extend(generate(k.name, out, seed)?);
+            }
+            Ok(v)
+        }
+        other => Err(format!(
+            "unknown scenario kind `{other}`\n  hint: one of {}",
+            KINDS.iter().map(|k| k.name).collect::<Vec<_>>().join(", ")
+        )),
+    }
+}
+
+/// SplitMix64: tiny, seedable, identical on every platform.
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Rng {
+        Rng(seed ^ 0x9E37_79B9_7F4A_7C15)
+    }
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}

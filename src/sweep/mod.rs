@@ -1,0 +1,2 @@
+//! Collision sweeps of every movable joint (see `rules` for what they report).
+pub mod rules;

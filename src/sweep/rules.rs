@@ -1,0 +1,4 @@
+//! Rules reported by the sweep.
+use crate::checks::Rule;
+
+pub static ALL: &[&Rule] = &[];
