@@ -58,6 +58,10 @@ pub struct CheckArgs {
     /// Skip the collision sweep (static checks only).
     #[arg(long)]
     pub no_sweep: bool,
+    /// Penetration (asset units) below which contact counts as touching
+    /// [default: 0.0005 × the asset's bounding-box diagonal].
+    #[arg(long, value_name = "LEN")]
+    pub tolerance: Option<f64>,
     /// `warnings`: fail on warnings too.
     #[arg(long, value_enum)]
     pub deny: Option<Deny>,
@@ -141,7 +145,10 @@ fn check(args: CheckArgs) -> i32 {
                 Severity::Error
             },
         },
-        sweep: !args.no_sweep,
+        sweep: (!args.no_sweep).then(|| crate::sweep::SweepOptions {
+            tolerance: args.tolerance,
+            ..Default::default()
+        }),
     };
     let reports: Vec<_> = files
         .iter()

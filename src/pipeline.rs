@@ -1,6 +1,7 @@
 //! One asset from path to report: load, diagnose, (sweep), report.
 
 use crate::checks;
+use crate::sweep::{self, SweepOptions};
 use crate::model::{Asset, LoadOptions};
 use crate::report::{AssetReport, Gate, Timing};
 use std::path::{Path, PathBuf};
@@ -10,7 +11,8 @@ use std::time::Instant;
 pub struct CheckOptions {
     pub load: LoadOptions,
     pub gate: Gate,
-    pub sweep: bool,
+    /// `None` skips the collision sweep (`--no-sweep`).
+    pub sweep: Option<SweepOptions>,
 }
 
 /// Checks one URDF. Never fails: an unreadable file becomes an `error` report.
@@ -26,15 +28,22 @@ pub fn check_file(path: &Path, options: &CheckOptions) -> AssetReport {
         }
     };
     let t_load = t0.elapsed();
-    let diagnostics = checks::run_all(&asset);
+    let mut diagnostics = checks::run_all(&asset);
     let t_checks = t0.elapsed() - t_load;
+    let sweep = options.sweep.as_ref().and_then(|o| sweep::sweep_asset(&asset, o));
+    if let Some(s) = &sweep {
+        diagnostics.extend(sweep::rules::diagnostics(&asset, s));
+    }
+    let t_sweep = t0.elapsed() - t_load - t_checks;
     let timing = Timing {
         load: ms(t_load),
         checks: ms(t_checks),
-        sweep: 0.0,
+        sweep: ms(t_sweep),
         total: ms(t0.elapsed()),
     };
-    AssetReport::new(&asset, diagnostics, options.gate, timing)
+    let mut report = AssetReport::new(&asset, diagnostics, options.gate, timing);
+    report.sweep = sweep;
+    report
 }
 
 fn ms(d: std::time::Duration) -> f64 {

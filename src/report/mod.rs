@@ -96,8 +96,9 @@ pub struct AssetReport {
     pub diagnostics: Vec<Diagnostic>,
     pub links: Vec<LinkInfo>,
     pub joints: Vec<JointInfo>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub sweep: Option<serde_json::Value>,
+    /// `sweep_setup`, `rest_contacts`, `copies` and `sweeps` (absent with --no-sweep).
+    #[serde(flatten)]
+    pub sweep: Option<crate::sweep::SweepReport>,
     pub timing_ms: Timing,
     /// The link tree, for the text report.
     #[serde(skip)]

@@ -1,2 +1,610 @@
-//! Collision sweeps of every movable joint (see `rules` for what they report).
+//! Collision sweeps: every movable joint is swept from the reference pose to each
+//! limit (and past it, to see whether the limit could be wider), and the first
+//! contact in each direction is located by sampling then bisection.
+//!
+//! Sampling is dense enough that no surface point moves more than the step length
+//! (the tolerance by default) between two samples, except where the moving
+//! part's bounding box is farther than that from everything it is tested
+//! against, where the step grows to that distance (conservative advancement).
+//! Thin panels are therefore not tunnelled through.
+
+pub mod calibrate;
+pub mod rest;
 pub mod rules;
+pub mod topology;
+pub mod world;
+
+use crate::model::Asset;
+use crate::model::kinematics::{KinJoint, Kinematics};
+use crate::model::urdf::JointType;
+use glam::{DAffine3, DVec3};
+use rest::RestContact;
+use serde::Serialize;
+use std::collections::{HashMap, HashSet};
+use std::time::Instant;
+use world::{Variant, World};
+
+#[derive(Clone, Debug)]
+pub struct SweepOptions {
+    /// Penetration (asset units) below which contact counts as touching; default
+    /// [`DEFAULT_TOLERANCE`] × the asset's diagonal.
+    pub tolerance: Option<f64>,
+    /// Largest surface displacement between samples (asset units); default the tolerance.
+    pub step: Option<f64>,
+    /// Samples per direction before giving up on a direction (then reported).
+    pub max_samples: usize,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        SweepOptions { tolerance: None, step: None, max_samples: 200_000 }
+    }
+}
+
+/// Default tolerance as a fraction of the asset's bounding-box diagonal (0.5 mm
+/// on a 1 m cabinet, 25 µm on a 5 cm stapler).
+pub const DEFAULT_TOLERANCE: f64 = 5e-4;
+
+/// Bisection stops when the bracket is narrower than this (rad, or asset units).
+pub const RESOLUTION: f64 = 1e-9;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Contact {
+    pub q: f64,
+    /// `[moving link, other link]`.
+    pub links: [String; 2],
+    /// Where they meet, in the asset (root link) frame.
+    pub point: [f64; 3],
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    Ok,
+    LimitPastContact,
+    FreePastLimit,
+    BlockedAtReference,
+    NotSwept,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Directions<T> {
+    pub upper: T,
+    pub lower: T,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct JointSweep {
+    pub joint: String,
+    #[serde(rename = "type")]
+    pub kind: String,
+    pub declared: Option<[f64; 2]>,
+    pub reference: f64,
+    /// The collision-free interval around the reference, within `searched`.
+    pub free: Option<[f64; 2]>,
+    /// How far each direction was searched (past the declared limits, to tell
+    /// `free-past-limit`; one full turn for rotations).
+    pub searched: Option<[f64; 2]>,
+    pub first_contact: Directions<Option<Contact>>,
+    pub status: Directions<Status>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    pub moving_links: Vec<String>,
+    /// Joint travel equivalent to the tolerance at the part's farthest point.
+    pub tolerance_q: f64,
+    pub pairs: usize,
+    pub samples: usize,
+    pub pair_tests: usize,
+    pub time_ms: f64,
+}
+
+/// How the sweep was set up, for reading its numbers.
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepSetup {
+    /// Penetration below which contact counts as touching (asset units).
+    pub tolerance: f64,
+    /// Bounding-box diagonal at the reference pose (asset units).
+    pub diagonal: f64,
+    /// Joint values of the reference pose: 0 clamped into the limits.
+    pub reference: Vec<(String, f64)>,
+    /// Joints whose 0 was outside their limits.
+    pub clamped: Vec<String>,
+    /// Links checked with their visual geometry (they have no collision elements).
+    pub visual_geometry: Vec<String>,
+    /// Links whose meshes are open shells: no containment test for them.
+    pub open_meshes: Vec<String>,
+    pub time_ms: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepReport {
+    pub sweep_setup: SweepSetup,
+    pub rest_contacts: Vec<RestContact>,
+    /// Parts whose geometry is duplicated in or fused with another link.
+    pub copies: Vec<CopyFinding>,
+    pub sweeps: Vec<JointSweep>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct CopyFinding {
+    /// `[moving link, other link]`.
+    pub links: [String; 2],
+    /// `ghost` (the other link holds a copy of the moving part) or `fused`.
+    pub kind: &'static str,
+    /// Fractions of each link's surface lying on the other's: `[moving on other, other on moving]`.
+    pub coverage: [f64; 2],
+    pub reason: String,
+}
+
+pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport> {
+    let t0 = Instant::now();
+    let kin = asset.kinematics.as_ref()?;
+    let (reference, clamped) = kin.reference();
+    let diagonal = asset_diagonal(asset, kin, &reference)?;
+    let tolerance = options.tolerance.unwrap_or(DEFAULT_TOLERANCE * diagonal);
+    let mut world = World::build(asset, diagonal)?;
+    let tol_w = (tolerance * world.scale) as f32;
+    let step_w = options.step.unwrap_or(tolerance) * world.scale;
+    world.set_configuration(&reference);
+    let rigid = rigid_groups(kin);
+    let rest_contacts = find_rest_contacts(&mut world, kin, &rigid, tol_w);
+    let copies = find_copies(&world, &rest_contacts, tol_w);
+    let rest_index: HashMap<(usize, usize), usize> = rest_contacts
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (key(r.index.0, r.index.1), i))
+        .collect();
+    let mut sweeps = Vec::new();
+    for ji in 0..kin.joints.len() {
+        let Some(j) = &kin.joints[ji] else { continue };
+        if j.kind == JointType::Fixed {
+            continue;
+        }
+        let mut ctx = JointContext { world: &mut world, kin, reference: &reference, rest: &rest_contacts, rest_index: &rest_index, tol_w, step_w, options };
+        sweeps.push(ctx.sweep(ji, j));
+    }
+    let names = |f: &dyn Fn(&world::LinkShape) -> bool| -> Vec<String> {
+        world.shapes.iter().enumerate().filter(|(_, s)| s.as_ref().is_some_and(f)).map(|(i, _)| kin.link_names[i].clone()).collect()
+    };
+    let sweep_setup = SweepSetup {
+        tolerance,
+        diagonal,
+        reference: kin.order.iter().filter_map(|&ji| kin.joints[ji].as_ref().filter(|j| j.kind != JointType::Fixed).map(|j| (j.name.clone(), reference[ji]))).collect(),
+        clamped: clamped.iter().map(|&ji| kin.joints[ji].as_ref().map(|j| j.name.clone()).unwrap_or_default()).collect(),
+        visual_geometry: names(&|s| s.from_visual),
+        open_meshes: names(&|s| !s.closed),
+        time_ms: t0.elapsed().as_secs_f64() * 1e3,
+    };
+    Some(SweepReport { sweep_setup, rest_contacts, copies, sweeps })
+}
+
+fn key(a: usize, b: usize) -> (usize, usize) {
+    (a.min(b), a.max(b))
+}
+
+/// Diagonal of the asset's bounding box at the reference pose.
+fn asset_diagonal(asset: &Asset, kin: &Kinematics, reference: &[f64]) -> Option<f64> {
+    let poses = kin.link_poses(reference);
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for link in 0..kin.link_names.len() {
+        let Some(pose) = poses[link] else { continue };
+        let (mesh, _) = asset.collision_mesh(link);
+        for v in mesh.vertices.iter().filter(|v| v.is_finite()) {
+            let p = pose.transform_point3(v.as_dvec3());
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    let d = (hi - lo).length();
+    (d.is_finite() && d > 0.0).then_some(d)
+}
+
+/// Links that can never move relative to each other (joined by fixed joints, or
+/// joints the sweep holds still) share a group.
+fn rigid_groups(kin: &Kinematics) -> Vec<usize> {
+    let mut group: Vec<usize> = (0..kin.link_names.len()).collect();
+    fn find(g: &mut [usize], i: usize) -> usize {
+        let mut r = i;
+        while g[r] != r {
+            r = g[r];
+        }
+        g[i] = r;
+        r
+    }
+    for j in kin.joints.iter().flatten() {
+        let moves = j.kind.is_single_dof() && j.axis.is_some();
+        if !moves {
+            let (a, b) = (find(&mut group, j.parent), find(&mut group, j.child));
+            group[a] = b;
+        }
+    }
+    (0..group.len()).map(|i| find(&mut group, i)).collect()
+}
+
+fn find_rest_contacts(world: &mut World, kin: &Kinematics, rigid: &[usize], tol_w: f32) -> Vec<RestContact> {
+    let touching: HashSet<(usize, usize)> = world
+        .intersecting()
+        .into_iter()
+        .filter(|((_, va), (_, vb))| *va == Variant::Plain && *vb == Variant::Plain)
+        .map(|((a, _), (b, _))| key(a, b))
+        .collect();
+    let links: Vec<usize> = (0..kin.link_names.len()).filter(|&l| world.has_shape(l)).collect();
+    let depth = |mut l: usize| {
+        let mut d = 0;
+        while let Some(j) = kin.parent_joint[l].and_then(|j| kin.joints[j].as_ref()) {
+            l = j.parent;
+            d += 1;
+            if d > kin.link_names.len() {
+                break;
+            }
+        }
+        d
+    };
+    let mut out = Vec::new();
+    for (i, &a) in links.iter().enumerate() {
+        for &b in &links[i + 1..] {
+            if rigid[a] == rigid[b] {
+                continue;
+            }
+            let contained = world.contains(a, b);
+            if !touching.contains(&key(a, b)) && !contained {
+                continue;
+            }
+            // Erode the deeper link: usually the moving part resting against its body.
+            let (x, y) = if depth(a) > depth(b) || (depth(a) == depth(b) && a > b) { (a, b) } else { (b, a) };
+            let mut rc = rest::measure(world, x, y, tol_w, contained);
+            if contained {
+                rc.overlap = None;
+            }
+            out.push(rc);
+        }
+    }
+    out
+}
+
+/// Samples per link when measuring how much of one surface lies on another.
+const COVERAGE_SAMPLES: usize = 512;
+
+fn find_copies(world: &World, rest: &[RestContact], tol_w: f32) -> Vec<CopyFinding> {
+    let mut out = Vec::new();
+    for r in rest {
+        let (a, b) = r.index;
+        let cov = [
+            rest::coverage(world, a, b, tol_w, COVERAGE_SAMPLES),
+            rest::coverage(world, b, a, tol_w, COVERAGE_SAMPLES),
+        ];
+        let copy = rules::COPY_COVERAGE;
+        let (kind, reason) = match (cov[0] >= copy, cov[1] >= copy) {
+            (true, true) => ("fused", "both links hold the same geometry".to_string()),
+            (true, false) => ("ghost", format!("`{}` holds a copy of it", r.links[1])),
+            (false, true) => ("fused", format!("its mesh also carries `{}`'s geometry", r.links[1])),
+            (false, false) if r.kind == "inseparable" => (
+                "fused",
+                format!("their overlap at rest is too deep to separate (eroding it by {:.0}% of its size is not enough)", rest::MAX_EROSION * 100.0),
+            ),
+            _ => continue,
+        };
+        out.push(CopyFinding { links: r.links.clone(), kind, coverage: cov, reason });
+    }
+    out
+}
+
+struct JointContext<'a> {
+    world: &'a mut World,
+    kin: &'a Kinematics,
+    reference: &'a [f64],
+    rest: &'a [RestContact],
+    rest_index: &'a HashMap<(usize, usize), usize>,
+    tol_w: f32,
+    step_w: f64,
+    options: &'a SweepOptions,
+}
+
+/// How a pair is tested during one joint's sweep.
+#[derive(Clone, Copy)]
+enum PairTest {
+    /// Surfaces or containment of the plain meshes; `.0` is the moving link.
+    Plain(usize, usize),
+    /// A rest pair: the eroded copy of `.0` against `.1`.
+    Eroded(usize, usize),
+}
+
+impl PairTest {
+    fn links(self) -> (usize, usize) {
+        match self {
+            PairTest::Plain(a, b) | PairTest::Eroded(a, b) => (a, b),
+        }
+    }
+}
+
+struct Hit {
+    test: PairTest,
+}
+
+impl JointContext<'_> {
+    fn sweep(&mut self, ji: usize, j: &KinJoint) -> JointSweep {
+        let t0 = Instant::now();
+        let (q0, t0_tests) = (self.world.pose_queries, self.world.pair_tests);
+        let moving: Vec<usize> = self.kin.moving_links(ji);
+        let mut out = JointSweep {
+            joint: j.name.clone(),
+            kind: j.kind.name().to_string(),
+            declared: j.limits.map(|(l, u)| [l, u]),
+            reference: self.reference[ji],
+            free: None,
+            searched: None,
+            first_contact: Directions { upper: None, lower: None },
+            status: Directions { upper: Status::NotSwept, lower: Status::NotSwept },
+            reason: None,
+            moving_links: moving.iter().map(|&l| self.kin.link_names[l].clone()).collect(),
+            tolerance_q: 0.0,
+            pairs: 0,
+            samples: 0,
+            pair_tests: 0,
+            time_ms: 0.0,
+        };
+        let reason = self.unsweepable(j);
+        if let Some(r) = reason {
+            out.reason = Some(r);
+            return out;
+        }
+        let pairs = self.pairs(ji, &moving);
+        out.pairs = pairs.len();
+        if pairs.is_empty() {
+            out.reason = Some("the moving links have no geometry to collide with anything".into());
+            return out;
+        }
+        let axis_w = self.axis_in_world(j);
+        let reach = self.reach(j, &moving, &axis_w);
+        let rotational = j.kind.is_rotational();
+        // Joint travel that moves the farthest surface point by one world unit.
+        let per_unit = if rotational { 1.0 / reach.max(1e-9) } else { 1.0 / self.world.scale };
+        out.tolerance_q = self.tol_w as f64 * per_unit;
+        let r = self.reference[ji];
+        let (limits, ends) = self.search_ranges(j, r, &moving);
+        out.searched = Some([ends.0, ends.1]);
+        let mut free = [ends.0, ends.1];
+        let mut contacts: [Option<Contact>; 2] = [None, None];
+        let mut status = [Status::Ok, Status::Ok];
+        for (d, (limit, end)) in [(1usize, (limits.1, ends.1)), (0usize, (limits.0, ends.0))] {
+            if (end - r).abs() <= f64::EPSILON * r.abs().max(1.0) {
+                free[d] = r;
+                continue;
+            }
+            match self.first_contact(ji, &pairs, r, end, per_unit) {
+                None => {
+                    status[d] = if (end - limit).abs() > out.tolerance_q { Status::FreePastLimit } else { Status::Ok };
+                }
+                Some((q, hit)) => {
+                    free[d] = q;
+                    let travel = (q - r).abs();
+                    let allowed = (limit - r).abs();
+                    status[d] = if travel <= out.tolerance_q && allowed > out.tolerance_q {
+                        Status::BlockedAtReference
+                    } else if travel < allowed - out.tolerance_q {
+                        Status::LimitPastContact
+                    } else if travel > allowed + out.tolerance_q {
+                        Status::FreePastLimit
+                    } else {
+                        Status::Ok
+                    };
+                    contacts[d] = Some(self.describe(ji, q, &hit));
+                }
+            }
+        }
+        let [lower_c, upper_c] = contacts;
+        out.free = Some(free);
+        out.first_contact = Directions { upper: upper_c, lower: lower_c };
+        out.status = Directions { upper: status[1], lower: status[0] };
+        out.samples = self.world.pose_queries - q0;
+        out.pair_tests = self.world.pair_tests - t0_tests;
+        out.time_ms = t0.elapsed().as_secs_f64() * 1e3;
+        out
+    }
+
+    fn unsweepable(&self, j: &KinJoint) -> Option<String> {
+        if j.mimic.is_some() {
+            return Some("mimic follower: it moves with its leader's sweep".into());
+        }
+        if !j.kind.is_single_dof() {
+            return Some(format!("{} joints have no single range to sweep", j.kind.name()));
+        }
+        if j.axis.is_none() {
+            return Some("zero or non-finite axis".into());
+        }
+        if j.kind != JointType::Continuous && j.limits.is_none() {
+            return Some("no usable limits (missing, inverted or non-finite)".into());
+        }
+        None
+    }
+
+    /// Every pair whose relative pose changes when joint `ji` moves.
+    fn pairs(&self, ji: usize, moving: &[usize]) -> Vec<PairTest> {
+        let shaped: Vec<usize> = (0..self.kin.link_names.len()).filter(|&l| self.world.has_shape(l)).collect();
+        let is_moving: HashSet<usize> = moving.iter().copied().collect();
+        let mut candidates: Vec<(usize, usize)> = Vec::new();
+        for &m in moving.iter().filter(|m| self.world.has_shape(**m)) {
+            for &o in shaped.iter().filter(|o| !is_moving.contains(o)) {
+                candidates.push((m, o));
+            }
+        }
+        // Inside the moving set, links driven by different joints (a mimic
+        // gripper's fingers) move relative to each other.
+        let probe = {
+            let mut q = self.reference.to_vec();
+            q[ji] += 0.37;
+            self.kin.link_poses(&q)
+        };
+        let rest = self.kin.link_poses(self.reference);
+        let inner: Vec<usize> = moving.iter().copied().filter(|m| self.world.has_shape(*m)).collect();
+        for (i, &a) in inner.iter().enumerate() {
+            for &b in &inner[i + 1..] {
+                if let (Some(ra), Some(rb), Some(pa), Some(pb)) = (rest[a], rest[b], probe[a], probe[b]) {
+                    let before = ra.inverse() * rb;
+                    let after = pa.inverse() * pb;
+                    if !affine_close(&before, &after) {
+                        candidates.push((a, b));
+                    }
+                }
+            }
+        }
+        candidates
+            .into_iter()
+            .filter_map(|(a, b)| match self.rest_index.get(&key(a, b)).map(|&i| &self.rest[i]) {
+                None => Some(PairTest::Plain(a, b)),
+                Some(rc) if rc.erosion.is_some() => Some(PairTest::Eroded(rc.index.0, rc.index.1)),
+                // Inseparable at rest: growth cannot be measured; reported with the rest contacts.
+                Some(_) => None,
+            })
+            .collect()
+    }
+
+    fn axis_in_world(&self, j: &KinJoint) -> (DVec3, DVec3) {
+        let poses = self.kin.link_poses(self.reference);
+        let parent = poses[j.parent].unwrap_or(DAffine3::IDENTITY);
+        let frame = parent * j.origin;
+        let axis = frame.transform_vector3(j.axis.unwrap_or(DVec3::X)).normalize_or_zero();
+        (frame.translation * self.world.scale, axis)
+    }
+
+    /// Farthest distance (world units) of any moving vertex from the joint axis.
+    fn reach(&self, _j: &KinJoint, moving: &[usize], (origin, axis): &(DVec3, DVec3)) -> f64 {
+        let poses = self.kin.link_poses(self.reference);
+        let mut r: f64 = 0.0;
+        for &m in moving {
+            let (Some(s), Some(p)) = (&self.world.shapes[m], poses[m]) else { continue };
+            let p = DAffine3::from_mat3_translation(p.matrix3, p.translation * self.world.scale);
+            for v in &s.vertices {
+                let w = p.transform_point3(v.as_dvec3()) - *origin;
+                r = r.max((w - *axis * w.dot(*axis)).length());
+            }
+        }
+        r
+    }
+
+    /// Declared limits and how far to search in each direction: one full turn for
+    /// rotations, and for prismatic joints the declared range plus the moving
+    /// part's length past each limit.
+    fn search_ranges(&self, j: &KinJoint, r: f64, moving: &[usize]) -> ((f64, f64), (f64, f64)) {
+        let turn = std::f64::consts::TAU;
+        match (&j.kind, j.limits) {
+            (JointType::Continuous, _) => ((r - turn, r + turn), (r - turn, r + turn)),
+            (JointType::Revolute, Some((lo, hi))) => ((lo, hi), ((r - turn).min(lo), (r + turn).max(hi))),
+            (_, Some((lo, hi))) => {
+                let extra = (hi - lo) + self.extent(moving);
+                ((lo, hi), (lo - extra, hi + extra))
+            }
+            (_, None) => ((r, r), (r, r)),
+        }
+    }
+
+    fn extent(&self, moving: &[usize]) -> f64 {
+        let mut d: f64 = 0.0;
+        for &m in moving {
+            if let Some(s) = &self.world.shapes[m] {
+                let lo = s.vertices.iter().fold(glam::Vec3::splat(f32::INFINITY), |a, v| a.min(*v));
+                let hi = s.vertices.iter().fold(glam::Vec3::splat(f32::NEG_INFINITY), |a, v| a.max(*v));
+                d = d.max((hi - lo).length() as f64);
+            }
+        }
+        d / self.world.scale
+    }
+
+    /// The first colliding value between `from` (collision-free) and `to`, to
+    /// [`RESOLUTION`], with the pair that collides there.
+    fn first_contact(&mut self, ji: usize, pairs: &[PairTest], from: f64, to: f64, per_unit: f64) -> Option<(f64, Hit)> {
+        let dir = (to - from).signum();
+        let mut q = self.reference.to_vec();
+        let mut last_free = from;
+        let mut samples = 0;
+        q[ji] = from;
+        self.world.set_configuration(&q);
+        loop {
+            let gap = self.gap(pairs);
+            let advance = self.step_w.max(gap) * per_unit;
+            let next = if dir > 0.0 { (last_free + advance).min(to) } else { (last_free - advance).max(to) };
+            q[ji] = next;
+            self.world.set_configuration(&q);
+            if let Some(hit) = self.colliding(pairs) {
+                return Some(self.bisect(ji, pairs, last_free, next, hit));
+            }
+            samples += 1;
+            if next == to || samples >= self.options.max_samples {
+                return None;
+            }
+            last_free = next;
+        }
+    }
+
+    fn bisect(&mut self, ji: usize, pairs: &[PairTest], mut free: f64, mut hit_q: f64, mut hit: Hit) -> (f64, Hit) {
+        let mut q = self.reference.to_vec();
+        while (hit_q - free).abs() > RESOLUTION {
+            let mid = 0.5 * (free + hit_q);
+            if mid == free || mid == hit_q {
+                break;
+            }
+            q[ji] = mid;
+            self.world.set_configuration(&q);
+            match self.colliding(pairs) {
+                Some(h) => {
+                    hit_q = mid;
+                    hit = h;
+                }
+                None => free = mid,
+            }
+        }
+        (hit_q, hit)
+    }
+
+    /// Lower bound (world units) on the distance between the tested pairs, from
+    /// their bounding boxes.
+    fn gap(&self, pairs: &[PairTest]) -> f64 {
+        pairs
+            .iter()
+            .map(|p| {
+                let (a, b) = p.links();
+                self.world.aabb_gap(a, b)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    fn colliding(&mut self, pairs: &[PairTest]) -> Option<Hit> {
+        let hits: HashSet<((usize, Variant), (usize, Variant))> = self
+            .world
+            .intersecting()
+            .into_iter()
+            .flat_map(|(a, b)| [(a, b), (b, a)])
+            .collect();
+        self.world.pair_tests += pairs.len();
+        for &p in pairs {
+            let hit = match p {
+                PairTest::Plain(a, b) => {
+                    hits.contains(&((a, Variant::Plain), (b, Variant::Plain))) || self.world.contains(a, b)
+                }
+                PairTest::Eroded(a, b) => hits.contains(&((a, Variant::ErodedFor(b)), (b, Variant::Plain))),
+            };
+            if hit {
+                return Some(Hit { test: p });
+            }
+        }
+        None
+    }
+
+    fn describe(&mut self, ji: usize, q_hit: f64, hit: &Hit) -> Contact {
+        let mut q = self.reference.to_vec();
+        q[ji] = q_hit;
+        self.world.set_configuration(&q);
+        let moving: HashSet<usize> = self.kin.moving_links(ji).into_iter().collect();
+        let (a, variant, b) = match hit.test {
+            PairTest::Plain(a, b) => (a, Variant::Plain, b),
+            PairTest::Eroded(a, b) => (a, Variant::ErodedFor(b), b),
+        };
+        let point = self.world.contact_point(a, variant, b).unwrap_or([f64::NAN; 3]);
+        let (m, o) = if moving.contains(&a) { (a, b) } else { (b, a) };
+        Contact { q: q_hit, links: [self.kin.link_names[m].clone(), self.kin.link_names[o].clone()], point }
+    }
+}
+
+fn affine_close(a: &DAffine3, b: &DAffine3) -> bool {
+    (a.translation - b.translation).length() < 1e-9 && (a.matrix3 - b.matrix3).to_cols_array().iter().all(|v| v.abs() < 1e-9)
+}

@@ -1,4 +1,152 @@
-//! Rules reported by the sweep.
-use crate::checks::Rule;
+//! Rules reported by the sweep, and the diagnostics it produces.
 
-pub static ALL: &[&Rule] = &[];
+use super::{Status, SweepReport};
+use crate::checks::{Diagnostic, Rule, Severity};
+use crate::model::{Asset, Subject};
+
+pub static LIMIT_PAST_CONTACT: Rule = Rule {
+    code: "C001",
+    name: "limit-past-contact",
+    severity: Severity::Error,
+    summary: "A joint limit lets the part move through other geometry: the first contact comes before the limit.",
+    why: "This is the defect articheck exists to catch: a door whose limit swings it through the wall, a drawer pushed through its back panel. Simulators either explode on the interpenetration or, with self-collision off (the default in PyBullet, Isaac and Genesis), show the impossible motion.",
+    example: "<limit lower=\"0\" upper=\"2.0\"/>   <!-- the door meets the side wall at 1.653 rad -->",
+    fix: "Set the limit to the first contact minus a margin: `articheck calibrate model.urdf -o fixed.urdf` does this and changes nothing else.",
+};
+
+pub static BLOCKED_AT_REFERENCE: Rule = Rule {
+    code: "C002",
+    name: "blocked-at-reference",
+    severity: Severity::Error,
+    summary: "A joint cannot move at all in a direction its limits allow: it collides right away.",
+    why: "The declared range is unusable on that side. Usually an axis sign flipped by the exporter (the door opens into the cabinet), or a part modelled in contact and limits that start there.",
+    example: "<axis xyz=\"0 0 1\"/> with <limit lower=\"-1.57\" upper=\"0\"/> where the door opens towards +z rotation",
+    fix: "Check the axis direction and the sign of the limits; if the range on that side is wrong, set that limit to the reference (0).",
+};
+
+pub static GHOST_DUPLICATE: Rule = Rule {
+    code: "C003",
+    name: "ghost-duplicate",
+    severity: Severity::Error,
+    summary: "A moving part's geometry also exists in another link at the same place (a 'ghost' copy).",
+    why: "When the part moves, its copy stays behind: renders show a door still closed while the real one opens, and the copy collides with everything that moves through it. Segmentation-based pipelines leave the part in the static mesh.",
+    example: "base.obj contains the door's triangles as well as door.obj",
+    fix: "Remove the part's triangles from the other link's mesh.",
+};
+
+pub static FUSED_PART: Rule = Rule {
+    code: "C004",
+    name: "fused-part",
+    severity: Severity::Error,
+    summary: "A moving part is fused with another link: their meshes overlap so much that no erosion separates them, or the moving link's mesh also carries the other link's geometry.",
+    why: "The part cannot move without cutting through its body; generation pipelines that extract moving and static parts together weld them into one component.",
+    example: "door.obj holds the door and the cabinet frame around it",
+    fix: "Split the meshes so that each link holds only its own geometry.",
+};
+
+pub static REST_OVERLAP: Rule = Rule {
+    code: "C005",
+    name: "rest-overlap",
+    severity: Severity::Warning,
+    summary: "Two links interpenetrate at the reference pose by more than the tolerance.",
+    why: "Physics engines push interpenetrating bodies apart on the first step, so the asset jumps or jitters at rest. articheck still sweeps the pair, counting a collision only when the overlap grows beyond the rest overlap.",
+    example: "two neighbouring drawer fronts overlapping by 3 mm",
+    fix: "Shrink or move one of the parts; touching (within the tolerance) is fine.",
+};
+
+pub static FREE_PAST_LIMIT: Rule = Rule {
+    code: "C006",
+    name: "free-past-limit",
+    severity: Severity::Info,
+    summary: "A part could move further than its declared limit before touching anything.",
+    why: "Often intended (a door limited to 90° by a hinge that the mesh does not show), sometimes a range left too narrow by an exporter.",
+    example: "<limit upper=\"1.57\"/> on a door that is free up to 2.6 rad",
+    fix: "Nothing if intended; otherwise widen the limit up to the reported free value.",
+};
+
+pub static NOT_SWEPT: Rule = Rule {
+    code: "C007",
+    name: "not-swept",
+    severity: Severity::Info,
+    summary: "A movable joint was not swept (no usable limits or axis, a mimic follower, a multi-DOF type, or nothing to collide with).",
+    why: "Its collisions are not checked, so a clean report says nothing about it. Mimic followers are covered by their leader's sweep.",
+    example: "<joint name=\"finger_r\" type=\"revolute\"><mimic joint=\"finger_l\"/>...</joint>",
+    fix: "See the reason in the message; usually another diagnostic (J001, J006) names the cause.",
+};
+
+pub static ALL: &[&Rule] = &[&LIMIT_PAST_CONTACT, &BLOCKED_AT_REFERENCE, &GHOST_DUPLICATE, &FUSED_PART, &REST_OVERLAP, &FREE_PAST_LIMIT, &NOT_SWEPT];
+
+/// Fraction of a part's surface that must lie on the other link's surface to call
+/// it a copy (a door flush in its frame touches on well under a tenth of it).
+pub const COPY_COVERAGE: f64 = 0.9;
+
+pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    let joint_span = |name: &str| {
+        asset.robot.as_ref().and_then(|r| r.joints.iter().find(|j| j.name == name)).map(|j| (j.span, j.limit.as_ref().map(|l| l.span)))
+    };
+    let mut push = |rule: &'static Rule, subject: Subject, span: Option<crate::model::Span>, message: String, hint: Option<String>| {
+        out.push(Diagnostic { code: rule.code, name: rule.name, severity: rule.severity, message, subject, location: span.map(|s| asset.location(s)), hint });
+    };
+    for s in &report.sweeps {
+        let spans = joint_span(&s.joint);
+        let joint_span = spans.map(|s| s.0);
+        let limit_span = spans.and_then(|s| s.1).or(joint_span);
+        let subject = Subject::Joint(s.joint.clone());
+        if s.status.upper == Status::NotSwept {
+            push(&NOT_SWEPT, subject, joint_span, format!("joint `{}` was not swept: {}", s.joint, s.reason.as_deref().unwrap_or("")), None);
+            continue;
+        }
+        for (dir, status, contact, declared) in [
+            ("upper", s.status.upper, &s.first_contact.upper, s.declared.map(|d| d[1])),
+            ("lower", s.status.lower, &s.first_contact.lower, s.declared.map(|d| d[0])),
+        ] {
+            let declared_text = declared.map(|d| format!("{dir} limit {d}")).unwrap_or_else(|| format!("{dir} full turn"));
+            match (status, contact) {
+                (Status::LimitPastContact, Some(c)) => push(
+                    &LIMIT_PAST_CONTACT,
+                    subject.clone(),
+                    limit_span,
+                    format!("joint `{}`: {declared_text} passes through geometry; `{}` first touches `{}` at q = {:.6} (point {:.4} {:.4} {:.4})", s.joint, c.links[0], c.links[1], c.q, c.point[0], c.point[1], c.point[2]),
+                    Some(format!("set the {dir} limit to about {:.6} (`articheck calibrate`)", c.q - (c.q - s.reference).signum() * s.tolerance_q)),
+                ),
+                (Status::BlockedAtReference, Some(c)) => push(
+                    &BLOCKED_AT_REFERENCE,
+                    subject.clone(),
+                    limit_span,
+                    format!("joint `{}` cannot move towards its {declared_text}: `{}` hits `{}` right away (q = {:.6}, reference {})", s.joint, c.links[0], c.links[1], c.q, s.reference),
+                    Some("check the axis sign and the sign of the limits".to_string()),
+                ),
+                (Status::FreePastLimit, _) => push(
+                    &FREE_PAST_LIMIT,
+                    subject.clone(),
+                    limit_span,
+                    match contact {
+                        Some(c) => format!("joint `{}` could move past its {declared_text} up to q = {:.6}, where `{}` touches `{}`", s.joint, c.q, c.links[0], c.links[1]),
+                        None => format!("joint `{}` could move past its {declared_text} without touching anything", s.joint),
+                    },
+                    None,
+                ),
+                _ => {}
+            }
+        }
+    }
+    for r in &report.rest_contacts {
+        let subject = Subject::LinkPair(r.links[0].clone(), r.links[1].clone());
+        match r.kind {
+            "overlapping" => push(&REST_OVERLAP, subject, None, format!("links `{}` and `{}` interpenetrate at rest by about {:.6} (tolerance {:.6})", r.links[0], r.links[1], r.overlap.unwrap_or(0.0), report.sweep_setup.tolerance), None),
+            "contained" => push(&REST_OVERLAP, subject, None, format!("link `{}` lies inside `{}` at rest (or the other way round)", r.links[0], r.links[1]), None),
+            _ => {}
+        }
+    }
+    for c in &report.copies {
+        let [part, other] = &c.links;
+        let subject = Subject::LinkPair(part.clone(), other.clone());
+        if c.kind == "ghost" {
+            push(&GHOST_DUPLICATE, subject, None, format!("{:.0}% of moving link `{part}`'s surface is also in `{other}` at the same place: {}; the copy stays behind when the part moves", c.coverage[0] * 100.0, c.reason), Some(format!("remove the part's triangles from `{other}`")));
+        } else {
+            push(&FUSED_PART, subject, None, format!("moving link `{part}` is fused with `{other}`: {}", c.reason), Some("split the meshes so each link holds only its own geometry".to_string()));
+        }
+    }
+    out
+}

@@ -1,0 +1,1 @@
+//! Writing corrected limits back into the URDF text.
