@@ -104,6 +104,7 @@ fn read_ascii(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
     let mut polygon: Vec<u32> = Vec::with_capacity(3);
     let mut notes = Vec::new();
     let mut oversized = 0usize;
+    let mut ended = false;
     for (i, line) in bytes.split(|&b| b == b'\n').enumerate() {
         let line_no = i + 1;
         let mut words = line
@@ -140,7 +141,8 @@ fn read_ascii(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
                 }
                 polygon.clear();
             }
-            b"solid" | b"facet" | b"outer" | b"endfacet" | b"endsolid" => {}
+            b"endsolid" => ended = true,
+            b"solid" | b"facet" | b"outer" | b"endfacet" => {}
             other => {
                 return Err(MeshError::malformed(
                     path,
@@ -165,8 +167,18 @@ fn read_ascii(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
             "{oversized} ASCII STL facets had more than 3 vertices; fan-triangulated"
         ));
     }
-    if triangles.is_empty() {
-        notes.push("ASCII STL contains no facets".to_string());
+    match (triangles.is_empty(), ended) {
+        // Text that merely begins with "solid" (or a cut-off file) is not an empty mesh.
+        (true, false) => {
+            return Err(MeshError::malformed(
+                path,
+                None,
+                "ASCII STL has no facets and no endsolid",
+            ));
+        }
+        (true, true) => notes.push("ASCII STL contains no facets".to_string()),
+        (false, false) => notes.push("ASCII STL lacks endsolid (truncated?)".to_string()),
+        (false, true) => {}
     }
     let mesh = TriMesh {
         vertices: welder.into_vertices(),
