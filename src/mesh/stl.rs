@@ -14,10 +14,10 @@ pub fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
     }
     // The exact size match is the reliable signal: plenty of binary exporters
     // start their 80-byte header with "solid", so the keyword alone proves nothing.
-    if let Some(n) = binary_count(bytes) {
-        if HEADER + 4 + RECORD * n as usize == bytes.len() {
-            return Ok(read_binary(bytes, n as usize, path));
-        }
+    if let Some(n) = binary_count(bytes)
+        && HEADER + 4 + RECORD * n as usize == bytes.len()
+    {
+        return Ok(read_binary(bytes, n as usize));
     }
     if looks_ascii(bytes) {
         return read_ascii(bytes, path);
@@ -43,7 +43,7 @@ pub fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
             ),
         ));
     }
-    let mut loaded = read_binary(bytes, n as usize, path);
+    let mut loaded = read_binary(bytes, n as usize);
     loaded.notes.push(format!(
         "binary STL has {} trailing bytes after its {n} triangles; ignored",
         bytes.len() - need
@@ -71,7 +71,7 @@ fn looks_ascii(bytes: &[u8]) -> bool {
             .all(|&b| b.is_ascii_graphic() || b.is_ascii_whitespace())
 }
 
-fn read_binary(bytes: &[u8], n: usize, _path: &Path) -> LoadedMesh {
+fn read_binary(bytes: &[u8], n: usize) -> LoadedMesh {
     let mut welder = Welder::with_capacity(n.min(1 << 24) / 2 + 3);
     let mut triangles = Vec::with_capacity(n);
     for record in bytes[HEADER + 4..].chunks_exact(RECORD).take(n) {
