@@ -337,8 +337,15 @@ impl SceneReader<'_> {
         }
         let count = accessor.count();
         let Some(view) = accessor.view() else {
-            // No buffer view means all zeros (meant to be filled by sparse data).
-            return Ok((0..count).map(|_| decode(&[0u8; 16][..size])).collect());
+            // Without a view the accessor is all zeros, only meaningful with sparse data;
+            // refusing it also keeps a hostile `count` from sizing an allocation.
+            return Err(MeshError {
+                path: self.path.to_path_buf(),
+                kind: MeshErrorKind::Unsupported(format!(
+                    "accessor {} without bufferView",
+                    accessor.index()
+                )),
+            });
         };
         let data = self
             .buffers

@@ -70,7 +70,7 @@ impl<'p> Parser<'p> {
                 MeshError::malformed(self.path, Some(line_no), "vertex needs 3 coordinates")
             })?;
             // Non-finite values parse fine ("nan", "inf") and are kept for the checks to report.
-            *slot = parse::<f32>(word).ok_or_else(|| self.not_a_number(word, line_no))?;
+            *slot = parse_f32(word).ok_or_else(|| self.not_a_number(word, line_no))?;
         }
         self.mesh.vertices.push(Vec3::from_array(c));
         Ok(())
@@ -86,7 +86,7 @@ impl<'p> Parser<'p> {
         for word in words {
             // Only the position index matters: "v", "v/vt", "v//vn", "v/vt/vn".
             let v = word.split(|&b| b == b'/').next().unwrap_or(word);
-            let raw = parse::<i64>(v).ok_or_else(|| self.not_a_number(word, line_no))?;
+            let raw = parse_index(v).ok_or_else(|| self.not_a_number(word, line_no))?;
             let index = match raw {
                 0 => {
                     return Err(MeshError::malformed(
@@ -165,8 +165,54 @@ impl<'p> Parser<'p> {
     }
 }
 
-fn parse<T: std::str::FromStr>(word: &[u8]) -> Option<T> {
-    std::str::from_utf8(word).ok()?.parse().ok()
+/// Clinger's fast path: when the decimal digits form an integer below 2^24 and
+/// the power of ten is at most 10^10, both are exact in f32 and one IEEE division
+/// gives the correctly rounded result, the same value `str::parse` returns.
+/// Everything else (exponents, long mantissas, nan/inf) goes to `str::parse`.
+fn parse_f32(word: &[u8]) -> Option<f32> {
+    const POW10: [f32; 11] = [1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10];
+    let (negative, digits) = match word {
+        [b'-', rest @ ..] => (true, rest),
+        [b'+', rest @ ..] => (false, rest),
+        _ => (false, word),
+    };
+    let (mut mantissa, mut decimals, mut seen_point, mut count) = (0u32, 0usize, false, 0usize);
+    for &b in digits {
+        match b {
+            b'0'..=b'9' if mantissa < 1 << 24 => {
+                mantissa = mantissa * 10 + (b - b'0') as u32;
+                decimals += seen_point as usize;
+                count += 1;
+            }
+            b'.' if !seen_point => seen_point = true,
+            _ => return std::str::from_utf8(word).ok()?.parse().ok(),
+        }
+    }
+    if count == 0 || mantissa >= 1 << 24 || decimals >= POW10.len() {
+        return std::str::from_utf8(word).ok()?.parse().ok();
+    }
+    let value = mantissa as f32 / POW10[decimals];
+    Some(if negative { -value } else { value })
+}
+
+/// A signed decimal face index; `None` on anything else or on i64 overflow.
+fn parse_index(word: &[u8]) -> Option<i64> {
+    let (negative, digits) = match word {
+        [b'-', rest @ ..] => (true, rest),
+        [b'+', rest @ ..] => (false, rest),
+        _ => (false, word),
+    };
+    if digits.is_empty() {
+        return None;
+    }
+    let mut value = 0i64;
+    for &b in digits {
+        if !b.is_ascii_digit() {
+            return None;
+        }
+        value = value.checked_mul(10)?.checked_add((b - b'0') as i64)?;
+    }
+    Some(if negative { -value } else { value })
 }
 
 #[cfg(test)]
@@ -236,6 +282,46 @@ mod tests {
         );
         assert_eq!(line_of(obj("").unwrap_err()), None);
         assert_eq!(line_of(obj(" \n\n").unwrap_err()), None);
+    }
+
+    #[test]
+    fn fast_float_path_matches_std() {
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut words: Vec<String> = [
+            "0", "-0", "1.", ".5", "-.25", "16777215", "16777216", "0.1", "123.456", "1e3", "NaN",
+            "-inf", "007.50",
+        ]
+        .map(String::from)
+        .to_vec();
+        for _ in 0..20000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let digits = state % 100_000_000;
+            let point = ((state >> 40) % 10) as usize;
+            let s = format!("{digits:08}");
+            words.push(format!(
+                "{}{}.{}",
+                if state >> 63 == 1 { "-" } else { "" },
+                &s[..8 - point.min(8)],
+                &s[8 - point.min(8)..]
+            ));
+        }
+        for w in &words {
+            let want: f32 = w.parse().unwrap();
+            let got = parse_f32(w.as_bytes()).unwrap();
+            assert!(
+                got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                "{w}: {got} vs {want}"
+            );
+        }
+        for bad in ["", "-", ".", "1..2", "1.2.3", "abc", "1,5"] {
+            assert_eq!(
+                parse_f32(bad.as_bytes()),
+                bad.parse::<f32>().ok(),
+                "{bad:?}"
+            );
+        }
     }
 
     #[test]

@@ -2,7 +2,7 @@
 use super::TriMesh;
 use glam::Vec3;
 use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
+use std::hash::{BuildHasherDefault, Hash, Hasher};
 
 /// Merges bit-identical vertices (STL and some OBJ exporters repeat every corner),
 /// so that edge-sharing can be read off the indices. `-0.0` and `0.0` are treated
@@ -26,7 +26,7 @@ pub fn weld_vertices(mesh: &TriMesh) -> TriMesh {
 /// Incremental welder, so loaders can weld while reading instead of building
 /// an unwelded copy first.
 pub(crate) struct Welder {
-    index: HashMap<[u32; 3], u32, BuildHasherDefault<FxHasher>>,
+    index: HashMap<Key, u32, BuildHasherDefault<FxHasher>>,
     vertices: Vec<Vec3>,
 }
 
@@ -53,14 +53,27 @@ impl Welder {
     }
 }
 
+/// Bit pattern of a position, hashed as two words instead of through the
+/// generic slice path (length prefix plus a byte loop).
+#[derive(PartialEq, Eq)]
+struct Key([u32; 3]);
+
+impl Hash for Key {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        let [x, y, z] = self.0;
+        state.write_u64(x as u64 | (y as u64) << 32);
+        state.write_u32(z);
+    }
+}
+
 /// Bit pattern of `v` with `-0.0` folded onto `0.0` (adding 0.0 does exactly that
 /// and leaves every other value, NaN payloads included, unchanged).
-fn key(v: Vec3) -> [u32; 3] {
-    [
+fn key(v: Vec3) -> Key {
+    Key([
         (v.x + 0.0).to_bits(),
         (v.y + 0.0).to_bits(),
         (v.z + 0.0).to_bits(),
-    ]
+    ])
 }
 
 /// The rustc "Fx" multiplicative hash: the keys are 12 bytes of float bits, so
@@ -80,7 +93,11 @@ impl Hasher for FxHasher {
     }
 
     fn write_u32(&mut self, i: u32) {
-        self.hash = (self.hash.rotate_left(5) ^ i as u64).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+        self.write_u64(i as u64);
+    }
+
+    fn write_u64(&mut self, i: u64) {
+        self.hash = (self.hash.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
     }
 
     fn finish(&self) -> u64 {
