@@ -298,6 +298,38 @@ fn gltf_with_data_uri_and_external_buffer() {
     );
 }
 
+/// A non-indexed triangle under a mirroring node, plus a points primitive.
+#[test]
+fn glb_non_indexed_mirrored_and_points() {
+    let json = r#"{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],
+"nodes":[{"scale":[-1,1,1],"mesh":0}],
+"meshes":[{"primitives":[{"attributes":{"POSITION":0}},{"attributes":{"POSITION":0},"mode":0}]}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],
+"bufferViews":[{"buffer":0,"byteLength":36}],"buffers":[{"byteLength":36}]}"#;
+    let bin: Vec<u8> = [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+        .iter()
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
+    let l = load_bytes(&glb(json, &bin), "tri.glb").unwrap();
+    assert_eq!(
+        l.mesh.vertices,
+        vec![
+            Vec3::ZERO,
+            Vec3::new(-1.0, 0.0, 0.0),
+            Vec3::new(0.0, 0.0, 1.0)
+        ]
+    );
+    // Mirrored, so the winding is flipped back: the normal still faces glTF +Z, now -Y.
+    assert_eq!(l.mesh.triangles, vec![[0, 2, 1]]);
+    let [a, b, c] = l.mesh.corners(0).unwrap();
+    assert!((b - a).cross(c - a).y < 0.0);
+    assert!(
+        l.notes.iter().any(|n| n.contains("Points")),
+        "{:?}",
+        l.notes
+    );
+}
+
 #[test]
 fn compressed_gltf_is_unsupported_by_name() {
     for ext in ["KHR_draco_mesh_compression", "EXT_meshopt_compression"] {

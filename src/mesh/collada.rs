@@ -604,6 +604,14 @@ mod tests {
     }
 
     #[test]
+    fn x_up_maps_x_to_z() {
+        let l = load_str(&dae(QUAD, r#"<unit meter="2"/><up_axis>X_UP</up_axis>"#)).unwrap();
+        // (x, y, z) → (-z, y, x), then doubled.
+        assert_eq!(l.mesh.vertices[1], Vec3::new(0.0, 0.0, 2.0));
+        assert_eq!(l.mesh.vertices[3], Vec3::new(0.0, 2.0, 0.0));
+    }
+
+    #[test]
     fn mirrored_instance_keeps_outward_winding() {
         let scene = r##"<library_visual_scenes><visual_scene id="s"><node><scale>-1 1 1</scale><instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>"##;
         let l = load_str(&dae(&format!("{QUAD}{scene}"), "<up_axis>Z_UP</up_axis>")).unwrap();
