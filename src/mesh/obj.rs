@@ -44,10 +44,7 @@ impl<'p> Parser<'p> {
     }
 
     fn line(&mut self, line: &[u8], line_no: usize) -> Result<(), MeshError> {
-        let mut words = line
-            .split(|b| b.is_ascii_whitespace())
-            .filter(|w| !w.is_empty())
-            .take_while(|w| w[0] != b'#');
+        let mut words = Words(line);
         match words.next() {
             Some(b"v") => self.vertex(words, line_no),
             Some(b"f") => self.face(words, line_no),
@@ -85,7 +82,10 @@ impl<'p> Parser<'p> {
         let defined = self.mesh.vertices.len() as i64;
         for word in words {
             // Only the position index matters: "v", "v/vt", "v//vn", "v/vt/vn".
-            let v = word.split(|&b| b == b'/').next().unwrap_or(word);
+            let v = word
+                .iter()
+                .position(|&b| b == b'/')
+                .map_or(word, |slash| &word[..slash]);
             let raw = parse_index(v).ok_or_else(|| self.not_a_number(word, line_no))?;
             let index = match raw {
                 0 => {
@@ -162,6 +162,29 @@ impl<'p> Parser<'p> {
             mesh: self.mesh,
             notes: self.notes,
         })
+    }
+}
+
+/// Whitespace-separated words of a line, ending at a `#` comment. Hand-rolled
+/// because the split/filter/take_while chain was the parser's main cost.
+struct Words<'a>(&'a [u8]);
+
+impl<'a> Iterator for Words<'a> {
+    type Item = &'a [u8];
+
+    fn next(&mut self) -> Option<&'a [u8]> {
+        let start = self.0.iter().position(|b| !b.is_ascii_whitespace())?;
+        let rest = &self.0[start..];
+        if rest[0] == b'#' {
+            self.0 = &[];
+            return None;
+        }
+        let end = rest
+            .iter()
+            .position(|b| b.is_ascii_whitespace())
+            .unwrap_or(rest.len());
+        self.0 = &rest[end..];
+        Some(&rest[..end])
     }
 }
 
