@@ -287,6 +287,10 @@ impl<'a, 'input> Reader<'a, 'input> {
             let name = prim.tag_name().name();
             let polygons = match name {
                 "triangles" | "polylist" | "polygons" | "trifans" | "tristrips" => {
+                    if children(prim, "ph").any(|ph| children(ph, "h").next().is_some()) {
+                        self.notes
+                            .push("holes in <polygons>/<ph> ignored (outer ring kept)".into());
+                    }
                     self.primitive(prim)?
                 }
                 "lines" | "linestrips" => {
@@ -601,6 +605,26 @@ mod tests {
         for (got, want) in l.mesh.vertices.iter().zip(want) {
             assert!(got.abs_diff_eq(want, 1e-5), "{got} vs {want}");
         }
+    }
+
+    #[test]
+    fn polygons_triangles_and_strips_share_one_vertex_list() {
+        let prims = r##"<polygons count="2"><input semantic="VERTEX" source="#v" offset="0"/><input semantic="TEXCOORD" source="#t" offset="2"/>
+<p>0 5 5 1 5 5 2 5 5</p><ph><p>0 0 0 2 0 0 3 0 0</p><h>1 0 0</h></ph></polygons>
+<triangles count="1"><input semantic="NORMAL" source="#n" offset="0"/><input semantic="VERTEX" source="#v" offset="1"/><p>9 3 9 2 9 1</p></triangles>
+<tristrips count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 3 2</p></tristrips>
+</mesh>"##;
+        let l = load_str(&dae(
+            &QUAD.replace("</mesh>", prims),
+            "<up_axis>Z_UP</up_axis>",
+        ))
+        .unwrap();
+        assert_eq!(l.mesh.vertices.len(), 4);
+        assert_eq!(
+            l.mesh.triangles[2..],
+            [[0, 1, 2], [0, 2, 3], [3, 2, 1], [0, 1, 3], [3, 1, 2]]
+        );
+        assert!(l.notes.iter().any(|n| n.contains("holes")), "{:?}", l.notes);
     }
 
     #[test]
