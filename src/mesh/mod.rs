@@ -13,7 +13,7 @@ pub mod primitive;
 mod stl;
 mod weld;
 
-use glam::{Affine3A, Vec3};
+use glam::{Affine3A, Vec3, Vec3A};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -186,6 +186,18 @@ impl MeshError {
             },
         }
     }
+}
+
+/// The rotation from a Y-up frame (glTF, COLLADA `Y_UP`) to URDF's Z up:
+/// +90° about X, so +Y goes to +Z and +Z to -Y.
+/// Built from exact axis columns rather than sin/cos of π/2, which leave 4e-8 residues.
+pub fn y_up_to_z_up() -> Affine3A {
+    Affine3A::from_cols(Vec3A::X, Vec3A::Z, -Vec3A::Y, Vec3A::ZERO)
+}
+
+/// The rotation from COLLADA's `X_UP` to Z up: -90° about Y, so +X goes to +Z and +Z to -X.
+pub fn x_up_to_z_up() -> Affine3A {
+    Affine3A::from_cols(Vec3A::Z, Vec3A::Y, -Vec3A::X, Vec3A::ZERO)
 }
 
 /// Reads and decodes a mesh file. Never panics on malformed input.
