@@ -210,15 +210,3 @@ mod tests {
         }
     }
 }
-
-pub fn cylinder(_radius: f32, _length: f32) -> TriMesh {
-    TriMesh::default()
-}
-
-pub fn sphere(_radius: f32) -> TriMesh {
-    TriMesh::default()
-}
-
-pub fn capsule(_radius: f32, _length: f32) -> TriMesh {
-    TriMesh::default()
-}
