@@ -234,8 +234,9 @@ fn z_up(v: Vec3) -> Vec3 {
     Vec3::new(v.x, -v.z, v.y)
 }
 
+/// glTF coordinates are used as they are (see src/mesh/gltf.rs for why).
 fn gltf_cube_expected(v: Vec3) -> Vec3 {
-    z_up(Vec3::new(1.0, 2.0, 4.0) + 2.0 * v)
+    Vec3::new(1.0, 2.0, 4.0) + 2.0 * v
 }
 
 // ---------------------------------------------------------------- known answers
@@ -316,13 +317,13 @@ fn glb_non_indexed_mirrored_and_points() {
         vec![
             Vec3::ZERO,
             Vec3::new(-1.0, 0.0, 0.0),
-            Vec3::new(0.0, 0.0, 1.0)
+            Vec3::new(0.0, 1.0, 0.0)
         ]
     );
-    // Mirrored, so the winding is flipped back: the normal still faces glTF +Z, now -Y.
+    // Mirrored, so the winding is flipped back: the normal still faces +Z.
     assert_eq!(l.mesh.triangles, vec![[0, 2, 1]]);
     let [a, b, c] = l.mesh.corners(0).unwrap();
-    assert!((b - a).cross(c - a).y < 0.0);
+    assert!((b - a).cross(c - a).z > 0.0);
     assert!(
         l.notes.iter().any(|n| n.contains("Points")),
         "{:?}",
@@ -681,9 +682,8 @@ fn fridge_glb_visuals_against_collision_boxes() {
         let loaded = mesh::load(&dir.join(file)).unwrap().mesh;
         let (lo, hi) = loaded.aabb().unwrap();
         let in_link = |m: &TriMesh| aabb_of(m.vertices.iter().map(|&v| vr * v + vt));
-        let converted = in_link(&loaded);
-        let unconvert = mesh::y_up_to_z_up().inverse();
-        let raw = in_link(&loaded.transformed(&unconvert));
+        let raw = in_link(&loaded);
+        let converted = in_link(&loaded.transformed(&mesh::y_up_to_z_up()));
         let (converted_gap, raw_gap) = (box_gap(converted, boxes), box_gap(raw, boxes));
         let name = link.attribute("name").unwrap();
         println!(
@@ -702,7 +702,7 @@ fn fridge_glb_visuals_against_collision_boxes() {
         );
         assert!(
             converted_gap > 0.25,
-            "{name}: the GLB now agrees after Y→Z conversion; update the quirk note"
+            "{name}: a Y→Z turn would also agree; the fridge no longer tells the conventions apart"
         );
         checked += 1;
     }

@@ -2,9 +2,14 @@
 //!
 //! The `gltf` crate parses and validates the JSON; buffer and accessor bytes are
 //! read here with explicit bounds checks so that no file can make us panic.
-//! Node transforms are composed down from the scene roots and the result is
-//! turned from glTF's Y up to URDF's Z up.
-use super::{LoadedMesh, MeshError, MeshErrorKind, TriMesh, y_up_to_z_up};
+//! Node transforms are composed down from the scene roots.
+//!
+//! Coordinates are used as they are, not turned from glTF's nominal Y-up to Z-up:
+//! that is what trimesh (yourdfpy, Genesis) and MuJoCo do with a URDF's GLB, and
+//! what real assets are authored for. The shared Habitat fridge proves it: its
+//! GLB visuals agree with its collision boxes to 0.1–0.9 mm as they are, and are
+//! 0.36–1.56 m off after a Y→Z turn (tests/mesh_formats.rs pins this).
+use super::{LoadedMesh, MeshError, MeshErrorKind, TriMesh};
 use glam::{Affine3A, Mat3, Mat4, Vec3};
 use gltf::accessor::{DataType, Dimensions};
 use gltf::mesh::Mode;
@@ -51,11 +56,8 @@ pub fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
     for node in scene_roots(&document) {
         reader.node(node, Affine3A::IDENTITY, 0)?;
     }
-    reader
-        .notes
-        .push("glTF is Y-up: rotated +90° about X to Z-up".to_string());
     Ok(LoadedMesh {
-        mesh: reader.mesh.transformed(&y_up_to_z_up()),
+        mesh: reader.mesh,
         notes: reader.notes,
     })
 }
