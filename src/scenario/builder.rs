@@ -26,8 +26,16 @@ impl Cuboid {
 pub struct LinkSpec {
     pub name: String,
     pub boxes: Vec<Cuboid>,
+    /// Further closed meshes in the link frame (cylinders, ...).
+    pub meshes: Vec<crate::mesh::TriMesh>,
     /// Write a plausible inertial (box of the link's bounds, density 500 kg/m³).
     pub inertial: bool,
+}
+
+impl LinkSpec {
+    fn has_geometry(&self) -> bool {
+        !self.boxes.is_empty() || !self.meshes.is_empty()
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -121,7 +129,7 @@ impl AssetSpec {
         );
         for l in &self.links {
             let _ = writeln!(s, "  <link name=\"{}\">", l.name);
-            if !l.boxes.is_empty() {
+            if l.has_geometry() {
                 if l.inertial {
                     s.push_str(&inertial_xml(&l.boxes));
                 }
@@ -176,6 +184,9 @@ fn v3(v: DVec3) -> String {
 
 /// Mass and inertia of a solid box filling the link's bounds (density 500 kg/m³).
 fn inertial_xml(boxes: &[Cuboid]) -> String {
+    if boxes.is_empty() {
+        return "    <inertial><mass value=\"0.1\"/><inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/></inertial>\n".to_string();
+    }
     let lo = boxes
         .iter()
         .fold(DVec3::splat(f64::INFINITY), |a, b| a.min(b.min));

@@ -45,6 +45,11 @@ impl Default for SweepOptions {
 /// on a 1 m cabinet, 25 µm on a 5 cm stapler).
 pub const DEFAULT_TOLERANCE: f64 = 5e-4;
 
+/// Contacts within this many tolerance-travels of a limit or of the reference count
+/// as at it: a rest pair reports growth once its overlap exceeds the tolerance,
+/// which at an eroded corner takes up to √3 tolerances of travel.
+pub const CLASSIFY_SLACK: f64 = 2.0;
+
 /// Bisection stops when the bracket is narrower than this (rad, or asset units).
 pub const RESOLUTION: f64 = 1e-9;
 
@@ -145,6 +150,7 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
     let mut world = World::build(asset, diagonal)?;
     let tol_w = (tolerance * world.scale) as f32;
     let step_w = options.step.unwrap_or(tolerance) * world.scale;
+    world.contain_margin = tol_w;
     world.set_configuration(&reference);
     let rigid = rigid_groups(kin);
     let rest_contacts = find_rest_contacts(&mut world, kin, &rigid, tol_w);
@@ -307,12 +313,14 @@ enum PairTest {
     Plain(usize, usize),
     /// A rest pair: the eroded copy of `.0` against `.1`.
     Eroded(usize, usize),
+    /// A rest pair no erosion separates: vertex depth beyond the rest depth `.2`.
+    Depth(usize, usize, f32),
 }
 
 impl PairTest {
     fn links(self) -> (usize, usize) {
         match self {
-            PairTest::Plain(a, b) | PairTest::Eroded(a, b) => (a, b),
+            PairTest::Plain(a, b) | PairTest::Eroded(a, b) | PairTest::Depth(a, b, _) => (a, b),
         }
     }
 }
@@ -373,17 +381,18 @@ impl JointContext<'_> {
             }
             match self.first_contact(ji, &pairs, r, end, per_unit) {
                 None => {
-                    status[d] = if (end - limit).abs() > out.tolerance_q { Status::FreePastLimit } else { Status::Ok };
+                    status[d] = if (end - limit).abs() > CLASSIFY_SLACK * out.tolerance_q { Status::FreePastLimit } else { Status::Ok };
                 }
                 Some((q, hit)) => {
                     free[d] = q;
                     let travel = (q - r).abs();
                     let allowed = (limit - r).abs();
-                    status[d] = if travel <= out.tolerance_q && allowed > out.tolerance_q {
+                    let slack = CLASSIFY_SLACK * out.tolerance_q;
+                    status[d] = if travel <= slack && allowed > slack {
                         Status::BlockedAtReference
-                    } else if travel < allowed - out.tolerance_q {
+                    } else if travel < allowed - slack {
                         Status::LimitPastContact
-                    } else if travel > allowed + out.tolerance_q {
+                    } else if travel > allowed + slack {
                         Status::FreePastLimit
                     } else {
                         Status::Ok
@@ -453,8 +462,7 @@ impl JointContext<'_> {
             .filter_map(|(a, b)| match self.rest_index.get(&key(a, b)).map(|&i| &self.rest[i]) {
                 None => Some(PairTest::Plain(a, b)),
                 Some(rc) if rc.erosion.is_some() => Some(PairTest::Eroded(rc.index.0, rc.index.1)),
-                // Inseparable at rest: growth cannot be measured; reported with the rest contacts.
-                Some(_) => None,
+                Some(rc) => rc.rest_depth.map(|d| PairTest::Depth(rc.index.0, rc.index.1, d)),
             })
             .collect()
     }
@@ -581,7 +589,14 @@ impl JointContext<'_> {
                 PairTest::Plain(a, b) => {
                     hits.contains(&((a, Variant::Plain), (b, Variant::Plain))) || self.world.contains(a, b)
                 }
-                PairTest::Eroded(a, b) => hits.contains(&((a, Variant::ErodedFor(b)), (b, Variant::Plain))),
+                PairTest::Eroded(a, b) => {
+                    hits.contains(&((a, Variant::ErodedFor(b)), (b, Variant::RestPartFor(a))))
+                        || hits.contains(&((a, Variant::Plain), (b, Variant::OtherPartFor(a))))
+                }
+                PairTest::Depth(a, b, rest) => self
+                    .world
+                    .vertex_depth(a, b, rest::DEPTH_SAMPLES)
+                    .is_some_and(|d| d > rest + self.tol_w),
             };
             if hit {
                 return Some(Hit { test: p });
@@ -595,11 +610,16 @@ impl JointContext<'_> {
         q[ji] = q_hit;
         self.world.set_configuration(&q);
         let moving: HashSet<usize> = self.kin.moving_links(ji).into_iter().collect();
-        let (a, variant, b) = match hit.test {
-            PairTest::Plain(a, b) => (a, Variant::Plain, b),
-            PairTest::Eroded(a, b) => (a, Variant::ErodedFor(b), b),
-        };
-        let point = self.world.contact_point(a, variant, b).unwrap_or([f64::NAN; 3]);
+        let (a, b) = hit.test.links();
+        let point = match hit.test {
+            PairTest::Plain(..) => self.world.contact_point(a, Variant::Plain, b, Variant::Plain),
+            PairTest::Depth(..) => self.world.contact_point(a, Variant::Plain, b, Variant::Plain),
+            PairTest::Eroded(..) => self
+                .world
+                .contact_point(a, Variant::Plain, b, Variant::OtherPartFor(a))
+                .or_else(|| self.world.contact_point(a, Variant::ErodedFor(b), b, Variant::RestPartFor(a))),
+        }
+        .unwrap_or([f64::NAN; 3]);
         let (m, o) = if moving.contains(&a) { (a, b) } else { (b, a) };
         Contact { q: q_hit, links: [self.kin.link_names[m].clone(), self.kin.link_names[o].clone()], point }
     }

@@ -26,7 +26,18 @@ pub struct RestContact {
     /// Erosion (world units) of `index.0` used for this pair during sweeps.
     #[serde(skip)]
     pub erosion: Option<f32>,
+    /// For pairs no erosion separates: how deep their vertices lie inside each
+    /// other's closed meshes at rest (world units); the sweep reports a collision
+    /// when that depth grows by more than the tolerance. `None` for open shells,
+    /// whose pair then cannot be tracked (`tracked: false`).
+    #[serde(skip)]
+    pub rest_depth: Option<f32>,
+    /// Whether the sweep can tell when this overlap grows.
+    pub tracked: bool,
 }
+
+/// Vertices per link used for depth tracking of inseparable pairs.
+pub const DEPTH_SAMPLES: usize = 512;
 
 /// Largest erosion tried, as a fraction of the eroded part's own size.
 pub const MAX_EROSION: f64 = 0.1;
@@ -42,20 +53,28 @@ pub fn measure(world: &mut World, a: usize, b: usize, tolerance_world: f32, cont
     };
     // Outward normals shrink the part for a positive depth; open shells with
     // inward normals need the other sign.
-    let sign = if separated_at(world, max) {
-        Some(1.0)
-    } else if separated_at(world, -max) {
-        Some(-1.0)
-    } else {
+    // Grow the erosion geometrically from a fraction of the tolerance: a large
+    // first step would turn a thin panel inside out instead of shrinking it.
+    let bracket = |w: &mut World, s: f32| -> Option<(f32, f32)> {
+        if separated_at(w, 0.0) {
+            return Some((0.0, 0.0));
+        }
+        let mut prev = 0.0f32;
+        let mut d = (tolerance_world * 0.25).max(f32::MIN_POSITIVE);
+        while d <= max {
+            if separated_at(w, s * d) {
+                return Some((prev, d));
+            }
+            prev = d;
+            d *= 2.0;
+        }
         None
     };
-    let (overlap, erosion) = match sign {
+    let found = bracket(world, 1.0).map(|b| (1.0, b)).or_else(|| bracket(world, -1.0).map(|b| (-1.0, b)));
+    let (overlap, erosion) = match found {
         None => (None, None),
-        Some(s) => {
-            let (mut lo, mut hi) = (0.0f32, max);
-            if separated_at(world, 0.0) {
-                hi = 0.0;
-            }
+        Some((s, (lo, hi))) => {
+            let (mut lo, mut hi) = (lo, hi);
             while hi - lo > tolerance_world * 0.05 && hi > 0.0 {
                 let mid = 0.5 * (lo + hi);
                 if separated_at(world, s * mid) {
@@ -74,10 +93,16 @@ pub fn measure(world: &mut World, a: usize, b: usize, tolerance_world: f32, cont
         Some(d) if d * world.scale <= tolerance_world as f64 => "touching",
         Some(_) => "overlapping",
     };
+    let rest_depth = if erosion.is_none() { world.vertex_depth(a, b, DEPTH_SAMPLES) } else { None };
     if let Some(e) = erosion {
         world.add_eroded(a, b, e);
+        // Only b's triangles near a keep the tolerant, eroded test; the rest of b
+        // is tested exactly, so a new contact elsewhere (a door reaching a wall of
+        // the body it rests in) is found where the surfaces meet.
+        world.add_split(b, a, tolerance_world + (overlap.unwrap_or(0.0) * world.scale) as f32);
     }
-    RestContact { links: names, overlap, kind, contained, index: (a, b), erosion }
+    let tracked = erosion.is_some() || rest_depth.is_some();
+    RestContact { links: names, overlap: overlap.or(rest_depth.map(|d| d as f64 / world.scale)), kind, contained, index: (a, b), erosion, rest_depth, tracked }
 }
 
 fn part_size(world: &World, link: usize) -> f64 {

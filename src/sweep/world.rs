@@ -11,6 +11,7 @@ use crate::model::Asset;
 use crate::model::Kinematics;
 use glam::{DAffine3, Vec3};
 use rapier3d::geometry::{ActiveCollisionTypes, ColliderBuilder, ColliderHandle, ColliderSet, SharedShape, TriMeshFlags};
+use rapier3d::parry::bounding_volume::BoundingVolume;
 use rapier3d::parry::math::Pose;
 use rapier3d::parry::query;
 use rapier3d::pipeline::CollisionPipeline;
@@ -37,6 +38,10 @@ pub struct LinkShape {
 pub enum Variant {
     Plain,
     ErodedFor(usize),
+    /// The triangles of this link that touch `.0` at rest.
+    RestPartFor(usize),
+    /// The rest of this link's triangles, tested exactly against `.0`.
+    OtherPartFor(usize),
 }
 
 pub struct World {
@@ -50,6 +55,7 @@ pub struct World {
     owner: HashMap<ColliderHandle, (usize, Variant)>,
     handle: HashMap<(usize, Variant), ColliderHandle>,
     eroded_shapes: HashMap<(usize, usize), SharedShape>,
+    part_shapes: HashMap<(usize, Variant), SharedShape>,
     pipeline: CollisionPipeline,
     islands: IslandManager,
     broad: BroadPhaseBvh,
@@ -58,6 +64,8 @@ pub struct World {
     poses: Vec<Option<Pose>>,
     pub pose_queries: usize,
     pub pair_tests: usize,
+    /// Distance (world units) a vertex must be inside another mesh to count as contained.
+    pub contain_margin: f32,
 }
 
 impl World {
@@ -106,6 +114,7 @@ impl World {
             owner,
             handle,
             eroded_shapes: HashMap::new(),
+            part_shapes: HashMap::new(),
             pipeline: CollisionPipeline::new(),
             islands: IslandManager::new(),
             broad: BroadPhaseBvh::new(),
@@ -113,6 +122,7 @@ impl World {
             poses: vec![None; n],
             pose_queries: 0,
             pair_tests: 0,
+            contain_margin: 0.0,
         })
     }
 
@@ -141,6 +151,40 @@ impl World {
         self.handle.insert((link, Variant::ErodedFor(other)), c);
         self.eroded_shapes.insert((link, other), shape);
         true
+    }
+
+    /// Splits `link` into the triangles within `near` (world units) of `other` at
+    /// the current poses and the rest, as two colliders used only against `other`.
+    pub fn add_split(&mut self, link: usize, other: usize, near: f32) {
+        let (Some(s), Some(o)) = (&self.shapes[link], &self.shapes[other]) else { return };
+        let (Some(pl), Some(po)) = (self.poses[link], self.poses[other]) else { return };
+        let Some(other_mesh) = o.shape.as_trimesh() else { return };
+        let to_other = po.inv_mul(&pl);
+        let mut rest = Vec::new();
+        let mut far = Vec::new();
+        for t in &s.triangles {
+            let tri = rapier3d::parry::shape::Triangle::new(
+                to_other * s.vertices[t[0] as usize],
+                to_other * s.vertices[t[1] as usize],
+                to_other * s.vertices[t[2] as usize],
+            );
+            let aabb = tri.local_aabb().loosened(near);
+            let close = other_mesh.bvh().intersect_aabb(&aabb).any(|i| {
+                let ot = other_mesh.triangle(i);
+                query::distance(&Pose::IDENTITY, &ot, &Pose::IDENTITY, &tri).is_ok_and(|d| d.distance <= near)
+            });
+            if close { rest.push(*t) } else { far.push(*t) }
+        }
+        for (tris, variant) in [(rest, Variant::RestPartFor(other)), (far, Variant::OtherPartFor(other))] {
+            if tris.is_empty() || self.handle.contains_key(&(link, variant)) {
+                continue;
+            }
+            let (Some(shape), Some(body)) = (trimesh(s.vertices.clone(), tris, false), self.body_of[link]) else { continue };
+            let c = self.colliders.insert_with_parent(sensor(shape.clone()), body, &mut self.bodies);
+            self.owner.insert(c, (link, variant));
+            self.handle.insert((link, variant), c);
+            self.part_shapes.insert((link, variant), shape);
+        }
     }
 
     /// A throw-away eroded copy of `link`, for measuring rest overlaps with direct
@@ -197,26 +241,69 @@ impl World {
     /// (surface tests cannot see this).
     pub fn contains(&mut self, a: usize, b: usize) -> bool {
         self.pair_tests += 1;
+        let margin = self.contain_margin;
+        // Three vertices spread over the inner mesh, each inside and clear of the
+        // outer surface: one vertex alone misreads parts that merely touch.
         let inside = |w: &World, outer: usize, inner: usize| -> bool {
             let (Some(so), Some(si), Some(po), Some(pi)) = (&w.shapes[outer], &w.shapes[inner], w.poses[outer], w.poses[inner]) else {
                 return false;
             };
-            so.closed && si.vertices.first().is_some_and(|v| so.shape.contains_point(&po, pi * *v))
+            let n = si.vertices.len();
+            so.closed
+                && n > 0
+                && [0, n / 2, n - 1].iter().all(|&k| {
+                    let p = pi * si.vertices[k];
+                    let proj = so.shape.project_point(&po, p, false);
+                    proj.is_inside && (proj.point - p).length() > margin
+                })
         };
         inside(self, a, b) || inside(self, b, a)
+    }
+
+    /// How deep (world units) the vertices of one link lie inside the other's
+    /// closed mesh, at the last poses; up to `samples` vertices of each are used.
+    /// `None` when neither mesh is closed (no inside to measure).
+    pub fn vertex_depth(&mut self, a: usize, b: usize, samples: usize) -> Option<f32> {
+        let depth_in = |w: &World, outer: usize, inner: usize| -> Option<f32> {
+            let (so, si) = (w.shapes[outer].as_ref()?, w.shapes[inner].as_ref()?);
+            if !so.closed {
+                return None;
+            }
+            let (po, pi) = (w.poses[outer]?, w.poses[inner]?);
+            let stride = si.vertices.len().div_ceil(samples.max(1)).max(1);
+            let mut deepest = 0.0f32;
+            for v in si.vertices.iter().step_by(stride) {
+                let p = pi * *v;
+                let proj = so.shape.project_point(&po, p, false);
+                if proj.is_inside {
+                    deepest = deepest.max((proj.point - p).length());
+                }
+            }
+            Some(deepest)
+        };
+        self.pair_tests += 1;
+        match (depth_in(self, b, a), depth_in(self, a, b)) {
+            (None, None) => None,
+            (x, y) => Some(x.unwrap_or(0.0).max(y.unwrap_or(0.0))),
+        }
     }
 
     /// Direct surface test of `a` (plain or eroded for `b`) against `b` at the last poses.
     pub fn surfaces_intersect(&mut self, a: usize, variant: Variant, b: usize) -> bool {
         self.pair_tests += 1;
-        let shape_a = match variant {
-            Variant::Plain => self.shapes[a].as_ref().map(|s| &s.shape),
-            Variant::ErodedFor(o) => self.eroded_shapes.get(&(a, o)),
-        };
+        let shape_a = self.variant_shape(a, variant);
         let (Some(sa), Some(sb), Some(pa), Some(pb)) = (shape_a, self.shapes[b].as_ref().map(|s| &s.shape), self.poses[a], self.poses[b]) else {
             return false;
         };
         query::intersection_test(&pa, sa.as_ref(), &pb, sb.as_ref()).is_ok_and(|r| r.intersecting)
+    }
+
+    fn variant_shape(&self, link: usize, variant: Variant) -> Option<&SharedShape> {
+        match variant {
+            Variant::Plain => self.shapes[link].as_ref().map(|s| &s.shape),
+            Variant::ErodedFor(o) => self.eroded_shapes.get(&(link, o)),
+            Variant::RestPartFor(_) | Variant::OtherPartFor(_) => self.part_shapes.get(&(link, variant)),
+        }
     }
 
     /// Distance between the world bounding boxes of `a` and `b` at the last poses:
@@ -229,17 +316,16 @@ impl World {
     }
 
     /// A point where `a` and `b` touch or cross, in asset units, at the last poses.
-    pub fn contact_point(&self, a: usize, variant: Variant, b: usize) -> Option<[f64; 3]> {
-        let shape_a = match variant {
-            Variant::Plain => self.shapes[a].as_ref().map(|s| &s.shape),
-            Variant::ErodedFor(o) => self.eroded_shapes.get(&(a, o)),
-        }?;
-        let sb = &self.shapes[b].as_ref()?.shape;
+    /// `None` when those two copies do not touch.
+    pub fn contact_point(&self, a: usize, va: Variant, b: usize, vb: Variant) -> Option<[f64; 3]> {
+        let (sa, sb) = (self.variant_shape(a, va)?, self.variant_shape(b, vb)?);
         let (pa, pb) = (self.poses[a]?, self.poses[b]?);
-        let p = match query::contact(&pa, shape_a.as_ref(), &pb, sb.as_ref(), 0.0) {
+        let p = match query::contact(&pa, sa.as_ref(), &pb, sb.as_ref(), 0.0) {
             Ok(Some(c)) => (c.point1 + c.point2) * 0.5,
-            _ => {
-                let (ba, bb) = (shape_a.compute_aabb(&pa), sb.compute_aabb(&pb));
+            Ok(None) => return None,
+            // No contact manifold for this shape pair: the middle of the boxes' overlap.
+            Err(_) => {
+                let (ba, bb) = (sa.compute_aabb(&pa), sb.compute_aabb(&pb));
                 (ba.mins.max(bb.mins) + ba.maxs.min(bb.maxs)) * 0.5
             }
         };
