@@ -4,3 +4,4 @@
 //! [`checks`] diagnose it, [`report`] renders the findings for people and machines.
 
 pub mod mesh;
+pub mod render;
