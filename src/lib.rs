@@ -3,5 +3,6 @@
 //! Data flows one way: [`model`] loads a URDF and its meshes into an [`model::Asset`],
 //! [`checks`] diagnose it, [`report`] renders the findings for people and machines.
 
+pub mod export;
 pub mod mesh;
 pub mod render;

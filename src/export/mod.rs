@@ -1,0 +1,3 @@
+//! Writers that hand an asset to other tools.
+
+pub mod glb;
