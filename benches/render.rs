@@ -1,1 +1,60 @@
-fn main() {}
+//! BVH build and 1024×1024 render of a ~1M-triangle sphere, on 1 thread and on the default
+//! rayon pool, for both obvhs hierarchies (this is where the Bvh2 default comes from).
+//! Run: `cargo bench --bench render -- --warm-up-time 1 --measurement-time 5`.
+
+use articheck::render::raycast::BvhKind;
+use articheck::render::{PartStyle, Preset, Scene, SceneBvh, ShadeOptions, ViewSpec, demo, shade};
+use criterion::{Criterion, criterion_group, criterion_main};
+use glam::Vec3;
+use obvhs::BvhBuildParams;
+use std::hint::black_box;
+
+const SIZE: u32 = 1024;
+
+fn sphere_scene() -> Scene {
+    // 2 · 1000 · 499 = 998,000 triangles.
+    let mesh = demo::uv_sphere(Vec3::ZERO, 1.0, 1000, 500);
+    Scene::new().with_part("sphere", mesh, PartStyle::Static)
+}
+
+fn bench(c: &mut Criterion) {
+    let scene = sphere_scene();
+    let camera = ViewSpec::preset(Preset::Iso).camera(scene.aabb().unwrap(), 1.0);
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut g = c.benchmark_group(format!("sphere_{}k_tris", scene.triangle_count() / 1000));
+    g.sample_size(10);
+    for (label, kind) in [("bvh2", BvhKind::Bvh2), ("cwbvh", BvhKind::CwBvh)] {
+        g.bench_function(format!("build_{label}"), |b| {
+            b.iter(|| {
+                black_box(SceneBvh::build_with(
+                    &scene,
+                    kind,
+                    BvhBuildParams::fast_build(),
+                ))
+            })
+        });
+        let bvh = SceneBvh::build_with(&scene, kind, BvhBuildParams::fast_build());
+        let render = || {
+            let hits = bvh.trace(&camera, SIZE, SIZE);
+            black_box(shade::shade(
+                &scene,
+                &camera,
+                &hits,
+                &ShadeOptions::default(),
+            ))
+        };
+        g.bench_function(format!("render_1024_{label}_1thread"), |b| {
+            b.iter(|| one.install(render))
+        });
+        g.bench_function(format!("render_1024_{label}_default_threads"), |b| {
+            b.iter(render)
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

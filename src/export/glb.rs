@@ -123,9 +123,7 @@ impl BinBuilder {
     /// fields (componentType, count, type, min/max) are given by `accessor`; returns the
     /// accessor index.
     fn push(&mut self, bytes: &[u8], mut accessor: Value, target: Option<u32>) -> usize {
-        while self.data.len() % 4 != 0 {
-            self.data.push(0);
-        }
+        pad_to_4(&mut self.data, 0);
         let mut view =
             json!({ "buffer": 0, "byteOffset": self.data.len(), "byteLength": bytes.len() });
         if let Some(t) = target {
@@ -229,9 +227,7 @@ pub fn write_glb(nodes: &[GlbNode], clips: &[AnimationClip]) -> Result<Vec<u8>, 
     if !animations.is_empty() {
         doc["animations"] = json!(animations);
     }
-    while bin.data.len() % 4 != 0 {
-        bin.data.push(0);
-    }
+    pad_to_4(&mut bin.data, 0);
     if !bin.data.is_empty() {
         doc["buffers"] = json!([{ "byteLength": bin.data.len() }]);
         doc["bufferViews"] = json!(bin.views);
@@ -390,9 +386,7 @@ fn continuous_rotations(rotations: &[Quat]) -> Option<Vec<Quat>> {
 /// GLB container: 12-byte header, JSON chunk padded with spaces, BIN chunk padded with zeros.
 fn assemble(doc: &Value, bin: &[u8]) -> Vec<u8> {
     let mut json = serde_json::to_vec(doc).expect("JSON values always serialise");
-    while json.len() % 4 != 0 {
-        json.push(b' ');
-    }
+    pad_to_4(&mut json, b' ');
     let bin_chunk = if bin.is_empty() { 0 } else { 8 + bin.len() };
     let total = 12 + 8 + json.len() + bin_chunk;
     let mut out = Vec::with_capacity(total);
@@ -406,4 +400,9 @@ fn assemble(doc: &Value, bin: &[u8]) -> Vec<u8> {
         out.extend_from_slice(bin);
     }
     out
+}
+
+/// GLB chunks and glTF bufferViews both want 4-byte alignment.
+fn pad_to_4(bytes: &mut Vec<u8>, fill: u8) {
+    bytes.resize(bytes.len().next_multiple_of(4), fill);
 }
