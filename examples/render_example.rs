@@ -3,7 +3,7 @@
 //! sheet of all presets next to it (`<stem>-sheet.png`).
 
 use articheck::render::sheet::{SheetOptions, Tile, contact_sheet};
-use articheck::render::{Preset, SceneBvh, ShadeOptions, ViewSpec, demo, shade};
+use articheck::render::{Preset, SceneBvh, ShadeOptions, ViewSpec, ao, demo, shade};
 use std::path::PathBuf;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

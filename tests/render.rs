@@ -498,3 +498,42 @@ fn contact_sheet_layout_and_captions() {
     let text = sheet.data.chunks(3).filter(|c| *c == opts.text_rgb).count();
     assert!(text > 5 * 20, "captions drawn ({text} text pixels)");
 }
+
+/// A lone plane sees nothing above it (visibility 1); where a box stands on a floor, floor
+/// pixels next to the box are partly occluded, and far from it they are open again.
+#[test]
+fn ambient_occlusion_darkens_creases_only() {
+    use articheck::render::ao::add_occlusion;
+    let floor = demo::box_mesh(Vec3::new(-2.0, -2.0, -0.1), Vec3::new(2.0, 2.0, 0.0));
+    let block = demo::box_mesh(Vec3::new(-0.5, -0.5, 0.0), Vec3::new(0.5, 0.5, 1.0));
+    let camera = Camera::orthographic(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 2.0);
+    let lone = Scene::new().with_part("floor", floor.clone(), PartStyle::Static);
+    let bvh = SceneBvh::build(&lone);
+    let mut hits = bvh.trace(&camera, 64, 64);
+    add_occlusion(&bvh, &mut hits, 16, 0.5);
+    assert!(hits.occlusion.as_ref().unwrap().iter().all(|&v| v == 1.0));
+
+    let scene = lone.with_part("block", block, PartStyle::Static);
+    let bvh = SceneBvh::build(&scene);
+    let mut hits = bvh.trace(&camera, 64, 64);
+    add_occlusion(&bvh, &mut hits, 16, 0.5);
+    let occ = hits.occlusion.clone().unwrap();
+    let at = |p: Vec3| {
+        let (s, _) = camera.project(p, 64, 64).unwrap();
+        occ[s.y as usize * 64 + s.x as usize]
+    };
+    assert!(
+        at(Vec3::new(0.56, 0.0, 0.0)) < 0.8,
+        "floor beside the block is occluded"
+    );
+    assert_eq!(at(Vec3::new(1.8, 1.8, 0.0)), 1.0, "floor far away is open");
+    assert_eq!(at(Vec3::new(0.0, 0.0, 1.0)), 1.0, "block top is open");
+    // Deterministic across thread counts.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut single = bvh.trace(&camera, 64, 64);
+    pool.install(|| add_occlusion(&bvh, &mut single, 16, 0.5));
+    assert_eq!(single.occlusion.unwrap(), occ);
+}

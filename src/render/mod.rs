@@ -8,6 +8,7 @@
 //! pixel `(0, 0)` is the top-left corner and pixel `(x, y)` covers `[x, x+1) × [y, y+1)`, so a
 //! pixel's centre is at `(x + 0.5, y + 0.5)`.
 
+pub mod ao;
 pub mod camera;
 pub mod demo;
 pub mod image;

@@ -62,6 +62,9 @@ pub struct HitBuffer {
     pub height: u32,
     pub camera: Camera,
     pub hits: Vec<Option<Hit>>,
+    /// Per-pixel ambient visibility in 0..1 (1 = open), when [`super::ao::add_occlusion`]
+    /// has been run; shading darkens by it.
+    pub occlusion: Option<Vec<f32>>,
 }
 
 impl HitBuffer {
@@ -135,6 +138,18 @@ impl SceneBvh {
         })
     }
 
+    /// Whether anything lies along `origin + t·dir` for `t` in `[0, max_t)`. Stops at the first
+    /// hit found, so it is much cheaper than [`SceneBvh::closest_hit`] for shadow-like rays.
+    pub fn occluded(&self, origin: Vec3, dir: Vec3, max_t: f32) -> bool {
+        let ray = Ray::new(Vec3A::from(origin), Vec3A::from(dir), 0.0, max_t);
+        let intersect = |r: &Ray, id: usize| self.tris[id].intersect(r);
+        match &self.accel {
+            Accel::Empty => false,
+            Accel::Bvh2(b) => !b.ray_traverse_miss(ray, intersect),
+            Accel::CwBvh(b) => !b.ray_traverse_miss(ray, intersect),
+        }
+    }
+
     /// One ray through each pixel centre, rows in parallel on the current rayon pool (so a
     /// caller's `ThreadPool::install` decides the thread count).
     pub fn trace(&self, camera: &Camera, width: u32, height: u32) -> HitBuffer {
@@ -156,6 +171,7 @@ impl SceneBvh {
             height,
             camera: *camera,
             hits,
+            occlusion: None,
         }
     }
 }

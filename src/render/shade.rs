@@ -37,6 +37,9 @@ impl Default for ShadeOptions {
 /// Normals closer than this (cosine) across neighbouring pixels count as a crease.
 const CREASE_COS: f32 = 0.8;
 const OUTLINE_FACTOR: f32 = 0.45;
+/// How dark a fully occluded pixel gets (when occlusion was computed): not black, so
+/// crevices stay readable.
+const AO_STRENGTH: f32 = 0.6;
 
 pub fn shade(scene: &Scene, camera: &Camera, hits: &HitBuffer, opts: &ShadeOptions) -> RgbImage {
     let (w, h) = (hits.width, hits.height);
@@ -51,6 +54,9 @@ pub fn shade(scene: &Scene, camera: &Camera, hits: &HitBuffer, opts: &ShadeOptio
                 };
                 let (_, dir) = camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
                 let mut c = shade_hit(scene, hit, dir, opts.ambient);
+                if let Some(occ) = &hits.occlusion {
+                    c *= 1.0 - AO_STRENGTH * (1.0 - occ[y * w as usize + x as usize]);
+                }
                 if opts.outlines && is_edge(hits, x, y as u32, hit) {
                     c *= OUTLINE_FACTOR;
                 }
