@@ -17,12 +17,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let bvh = SceneBvh::build(&scene);
     let render = |spec: ViewSpec, w: u32, h: u32| {
         let camera = spec.camera(aabb, w as f32 / h as f32);
-        shade::shade(
-            &scene,
-            &camera,
-            &bvh.trace(&camera, w, h),
-            &ShadeOptions::default(),
-        )
+        let mut hits = bvh.trace(&camera, w, h);
+        ao::add_occlusion(&bvh, &mut hits, 16, ao::default_radius(aabb));
+        shade::shade(&scene, &camera, &hits, &ShadeOptions::default())
     };
     render("iso".parse()?, 800, 600).save_png(&out)?;
     let tiles: Vec<Tile> = Preset::ALL
