@@ -3,7 +3,9 @@
 //! Run: `cargo bench --bench render -- --warm-up-time 1 --measurement-time 5`.
 
 use articheck::render::raycast::BvhKind;
-use articheck::render::{PartStyle, Preset, Scene, SceneBvh, ShadeOptions, ViewSpec, demo, shade};
+use articheck::render::{
+    PartStyle, Preset, Scene, SceneBvh, ShadeOptions, ViewSpec, ao, demo, shade,
+};
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use obvhs::BvhBuildParams;
@@ -53,6 +55,25 @@ fn bench(c: &mut Criterion) {
             b.iter(render)
         });
     }
+    // Ambient occlusion on top of the default (Bvh2) render: 8 short rays per hit pixel.
+    let bvh = SceneBvh::build(&scene);
+    let radius = ao::default_radius(scene.aabb().unwrap());
+    let render_ao = || {
+        let mut hits = bvh.trace(&camera, SIZE, SIZE);
+        ao::add_occlusion(&bvh, &mut hits, 8, radius);
+        black_box(shade::shade(
+            &scene,
+            &camera,
+            &hits,
+            &ShadeOptions::default(),
+        ))
+    };
+    g.bench_function("render_1024_bvh2_ao8_1thread", |b| {
+        b.iter(|| one.install(render_ao))
+    });
+    g.bench_function("render_1024_bvh2_ao8_default_threads", |b| {
+        b.iter(render_ao)
+    });
     g.finish();
 }
 
