@@ -537,3 +537,32 @@ fn ambient_occlusion_darkens_creases_only() {
     pool.install(|| add_occlusion(&bvh, &mut single, 16, 0.5));
     assert_eq!(single.occlusion.unwrap(), occ);
 }
+
+#[test]
+fn render_sheet_tiles_every_view() {
+    let scene = demo::cabinet_scene(40.0);
+    let views: Vec<(String, ViewSpec)> = ["iso", "front", "top;ortho"]
+        .iter()
+        .map(|v| (v.to_string(), v.parse().unwrap()))
+        .collect();
+    let sheet = articheck::render::render_sheet(&scene, &views, 64, 48, 4);
+    let opts = SheetOptions::default();
+    assert_eq!(sheet.width, opts.gap + 3 * (64 + opts.gap));
+    // The first tile is the iso render, which has blue door pixels.
+    let has_blue =
+        (0..48).any(|y| (0..64).any(|x| is_bluish(sheet.get(opts.gap + x, opts.gap + y))));
+    assert!(has_blue);
+    // Same as rendering the view alone without occlusion, apart from AO darkening: same
+    // background pixels.
+    let cam = views[0].1.camera(scene.aabb().unwrap(), 64.0 / 48.0);
+    let alone = articheck::render::render(&scene, &cam, 64, 48);
+    for y in 0..48 {
+        for x in 0..64 {
+            let bg = |c: [u8; 3]| c == [255, 255, 255];
+            assert_eq!(
+                bg(alone.get(x, y)),
+                bg(sheet.get(opts.gap + x, opts.gap + y))
+            );
+        }
+    }
+}

@@ -24,9 +24,45 @@ pub use raycast::{Hit, HitBuffer, SceneBvh};
 pub use scene::{Marker, PartStyle, Scene, ScenePart};
 pub use shade::ShadeOptions;
 
-/// Traces `scene` once and shades it: the common one-call path.
+/// Traces `scene` once and shades it: the common one-call path (no ambient occlusion).
 pub fn render(scene: &Scene, camera: &Camera, width: u32, height: u32) -> RgbImage {
     let bvh = SceneBvh::build(scene);
     let hits = bvh.trace(camera, width, height);
     shade::shade(scene, camera, &hits, &ShadeOptions::default())
+}
+
+/// Ambient-occlusion rays per pixel for [`render_sheet`]; 0 turns it off. About 3× the cost
+/// of a plain render at 8 samples (see `benches/render.rs`).
+pub const SHEET_AO_SAMPLES: u32 = 8;
+
+/// Renders `scene` from each `(caption, view)` into one captioned contact sheet, building the
+/// BVH once. Each view is framed to the whole scene (markers included).
+pub fn render_sheet(
+    scene: &Scene,
+    views: &[(String, ViewSpec)],
+    tile_width: u32,
+    tile_height: u32,
+    ao_samples: u32,
+) -> RgbImage {
+    let bvh = SceneBvh::build(scene);
+    let aabb = scene
+        .aabb()
+        .unwrap_or((glam::Vec3::splat(-1.0), glam::Vec3::splat(1.0)));
+    let aspect = tile_width as f32 / tile_height as f32;
+    let tiles: Vec<sheet::Tile> = views
+        .iter()
+        .map(|(caption, view)| {
+            let camera = view.camera(aabb, aspect);
+            let mut hits = bvh.trace(&camera, tile_width, tile_height);
+            if ao_samples > 0 {
+                ao::add_occlusion(&bvh, &mut hits, ao_samples, ao::default_radius(aabb));
+            }
+            let image = shade::shade(scene, &camera, &hits, &ShadeOptions::default());
+            sheet::Tile {
+                caption: caption.clone(),
+                image,
+            }
+        })
+        .collect();
+    sheet::contact_sheet(&tiles, &sheet::SheetOptions::default())
 }
