@@ -119,11 +119,14 @@ fn depth_of_facing_plane_is_constant_z() {
         assert!((d - 3.0).abs() < 1e-5, "depth {d}");
         hit += 1;
     }
-    // Plane covers ±1 m of ±1.732 m: (1/1.732)² of the image, give or take the border.
-    let expected = (64.0 / 3f32.sqrt()).powi(2);
+    // The plane spans ±1 m of the ±√3 m half-view: a square of side 64/√3 ≈ 36.9 px. Each of
+    // its four edges can shift by at most one pixel row/column, so the count is within one
+    // perimeter (4 · side) of side².
+    let side = 64.0 / 3f32.sqrt();
     assert!(
-        (hit as f32 - expected).abs() < 2.0 * 64.0 / 3f32.sqrt() * 2.0,
-        "{hit} vs {expected}"
+        (hit as f32 - side * side).abs() <= 4.0 * side,
+        "{hit} vs {}",
+        side * side
     );
 }
 
@@ -565,4 +568,34 @@ fn render_sheet_tiles_every_view() {
             );
         }
     }
+}
+
+/// Both obvhs hierarchies see the same surfaces (the choice is purely about speed). Triangle
+/// ids may differ where two triangles tie (a quad's diagonal, the coplanar overlapping
+/// panels of the cabinet), so compare coverage and depth.
+#[test]
+fn bvh_kinds_agree() {
+    use articheck::render::raycast::BvhKind;
+    let ball = demo::uv_sphere(Vec3::new(0.0, 0.0, 1.0), 0.2, 40, 20);
+    let scene = demo::cabinet_scene(50.0).with_part("ball", ball, PartStyle::Moving);
+    let camera = ViewSpec::preset(Preset::Iso).camera(scene.aabb().unwrap(), 1.0);
+    let params = obvhs::BvhBuildParams::fast_build();
+    let a = SceneBvh::build_with(&scene, BvhKind::Bvh2, params).trace(&camera, 80, 80);
+    let b = SceneBvh::build_with(&scene, BvhKind::CwBvh, params).trace(&camera, 80, 80);
+    let mut mismatches = 0;
+    for (ha, hb) in a.hits.iter().zip(&b.hits) {
+        match (ha, hb) {
+            (Some(ha), Some(hb)) => assert!((ha.depth - hb.depth).abs() < 1e-4),
+            (None, None) => {}
+            _ => mismatches += 1,
+        }
+    }
+    assert_eq!(mismatches, 0);
+    assert!(
+        a.hits
+            .iter()
+            .filter(|h| h.is_some_and(|h| h.part == 3))
+            .count()
+            > 50
+    );
 }
