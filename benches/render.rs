@@ -3,9 +3,7 @@
 //! Run: `cargo bench --bench render -- --warm-up-time 1 --measurement-time 5`.
 
 use articheck::render::raycast::BvhKind;
-use articheck::render::{
-    PartStyle, Preset, Scene, SceneBvh, ShadeOptions, ViewSpec, ao, demo, shade,
-};
+use articheck::render::{Camera, PartStyle, Scene, SceneBvh, ShadeOptions, ao, demo, shade};
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use obvhs::BvhBuildParams;
@@ -21,7 +19,9 @@ fn sphere_scene() -> Scene {
 
 fn bench(c: &mut Criterion) {
     let scene = sphere_scene();
-    let camera = ViewSpec::preset(Preset::Iso).camera(scene.aabb().unwrap(), 1.0);
+    // Close enough that the sphere covers ~58% of the pixels (hit rays cost the most), like
+    // an asset framed in a real report.
+    let camera = Camera::perspective(Vec3::new(3.0, -1.0, 0.6), Vec3::ZERO, 40.0);
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
@@ -75,6 +75,12 @@ fn bench(c: &mut Criterion) {
         b.iter(render_ao)
     });
     g.finish();
+    let hits = SceneBvh::build(&scene).trace(&camera, SIZE, SIZE);
+    let covered = hits.hits.iter().filter(|h| h.is_some()).count();
+    println!(
+        "pixels hitting the sphere: {:.1}%",
+        100.0 * covered as f64 / hits.hits.len() as f64
+    );
 }
 
 criterion_group!(benches, bench);

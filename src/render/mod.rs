@@ -31,8 +31,10 @@ pub fn render(scene: &Scene, camera: &Camera, width: u32, height: u32) -> RgbIma
     shade::shade(scene, camera, &hits, &ShadeOptions::default())
 }
 
-/// Ambient-occlusion rays per pixel for [`render_sheet`]; 0 turns it off. About 3× the cost
-/// of a plain render at 8 samples (see `benches/render.rs`).
+/// A sensible `ao_samples` for [`render_sheet`] on small assets; pass 0 to turn it off. At 8
+/// samples occlusion costs up to ~9× a plain render on dense meshes (rays leaving a surface of
+/// a million tiny triangles traverse many leaves before escaping; see `benches/render.rs`),
+/// so keep it for small tiles or few-thousand-triangle assets.
 pub const SHEET_AO_SAMPLES: u32 = 8;
 
 /// Renders `scene` from each `(caption, view)` into one captioned contact sheet, building the
