@@ -39,22 +39,14 @@ impl TriMesh {
     pub fn append(&mut self, other: &TriMesh) {
         let base = self.vertices.len() as u32;
         self.vertices.extend_from_slice(&other.vertices);
-        self.triangles.extend(
-            other
-                .triangles
-                .iter()
-                .map(|t| [t[0] + base, t[1] + base, t[2] + base]),
-        );
+        self.triangles
+            .extend(other.triangles.iter().map(|t| [t[0] + base, t[1] + base, t[2] + base]));
     }
 
     /// A copy with every vertex mapped through `transform`.
     pub fn transformed(&self, transform: &Affine3A) -> TriMesh {
         TriMesh {
-            vertices: self
-                .vertices
-                .iter()
-                .map(|v| transform.transform_point3(*v))
-                .collect(),
+            vertices: self.vertices.iter().map(|v| transform.transform_point3(*v)).collect(),
             triangles: self.triangles.clone(),
         }
     }
@@ -146,10 +138,7 @@ pub enum MeshErrorKind {
     Unreadable(String),
     Unsupported(String),
     /// The file is there but malformed; `line` is 1-based when the format is line-oriented.
-    Malformed {
-        line: Option<usize>,
-        reason: String,
-    },
+    Malformed { line: Option<usize>, reason: String },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -165,10 +154,7 @@ impl fmt::Display for MeshError {
             MeshErrorKind::NotFound => write!(f, "{p}: file not found"),
             MeshErrorKind::Unreadable(e) => write!(f, "{p}: cannot read: {e}"),
             MeshErrorKind::Unsupported(e) => write!(f, "{p}: unsupported mesh format: {e}"),
-            MeshErrorKind::Malformed {
-                line: Some(l),
-                reason,
-            } => write!(f, "{p}:{l}: {reason}"),
+            MeshErrorKind::Malformed { line: Some(l), reason } => write!(f, "{p}:{l}: {reason}"),
             MeshErrorKind::Malformed { line: None, reason } => write!(f, "{p}: {reason}"),
         }
     }
@@ -194,9 +180,7 @@ pub fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
         path: path.to_path_buf(),
         kind: MeshErrorKind::Unsupported(format!(
             "extension {:?} is not one of obj, stl, dae, gltf, glb",
-            path.extension()
-                .map(|e| e.to_string_lossy().into_owned())
-                .unwrap_or_default()
+            path.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_default()
         )),
     })?;
     let bytes = std::fs::read(path).map_err(|e| MeshError {
