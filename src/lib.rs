@@ -5,10 +5,12 @@
 
 pub mod checks;
 pub mod cli;
+pub mod export;
 pub mod fsutil;
 pub mod mesh;
 pub mod model;
 pub mod pipeline;
+pub mod render;
 pub mod report;
 pub mod scenario;
 pub mod sweep;
