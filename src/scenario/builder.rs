@@ -96,7 +96,16 @@ impl AssetSpec {
             name: name.into(),
             boxes,
             inertial: true,
+            meshes: Vec::new(),
         });
+        self
+    }
+
+    /// Adds a closed mesh to the link named `name` (which must exist).
+    pub fn with_mesh(&mut self, name: &str, mesh: crate::mesh::TriMesh) -> &mut Self {
+        if let Some(l) = self.links.iter_mut().find(|l| l.name == name) {
+            l.meshes.push(mesh);
+        }
         self
     }
     pub fn joint(&mut self, j: JointSpec) -> &mut Self {
