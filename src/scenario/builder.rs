@@ -116,11 +116,20 @@ impl AssetSpec {
     /// Writes `DIR/NAME.urdf`, `DIR/meshes/LINK.obj` and `DIR/truth.json`.
     pub fn write(&self, dir: &Path, truth: &Value) -> std::io::Result<PathBuf> {
         std::fs::create_dir_all(dir.join("meshes"))?;
-        for l in self.links.iter().filter(|l| !l.boxes.is_empty()) {
-            std::fs::write(
-                dir.join("meshes").join(format!("{}.obj", l.name)),
-                boxes_obj(&l.boxes),
-            )?;
+        for l in self.links.iter().filter(|l| l.has_geometry()) {
+            let mut obj = boxes_obj(&l.boxes);
+            let mut base = l.boxes.len() * 8;
+            for m in &l.meshes {
+                for v in &m.vertices {
+                    let _ = writeln!(obj, "v {} {} {}", v.x, v.y, v.z);
+                }
+                for t in &m.triangles {
+                    let [a, b, c] = t.map(|i| i as usize + base + 1);
+                    let _ = writeln!(obj, "f {a} {b} {c}");
+                }
+                base += m.vertices.len();
+            }
+            std::fs::write(dir.join("meshes").join(format!("{}.obj", l.name)), obj)?;
         }
         let urdf = dir.join(format!("{}.urdf", self.name));
         std::fs::write(&urdf, self.urdf())?;

@@ -56,56 +56,6 @@ impl Dims {
     }
 }
 
-/// A door hinged at the carcass's front-left edge (axis −z, so positive opens
-/// outward), closing flush against the front. A wall stands `c` to the left of
-/// the hinge, so the door's outer far corner hits it at
-/// q* = acos(−c / R) − atan2(t, W), R = √(W² + t²).
-pub fn door(scale: f64, seed: u64, name: &str) -> (AssetSpec, Value) {
-    let dims = Dims::new(scale, seed);
-    let Dims { w, h, .. } = dims;
-    let t = 0.02 * scale;
-    let c = 0.05 * scale;
-    let mut base = dims.carcass(true);
-    base.push(Cuboid::new(
-        DVec3::new(-c - 0.02 * scale, -1.5 * w, 0.0),
-        DVec3::new(-c, 0.0, h),
-    ));
-    let q_star = (-c / (w * w + t * t).sqrt()).acos() - t.atan2(w);
-    let upper = 2.0;
-    let mut spec = AssetSpec {
-        name: name.into(),
-        ..Default::default()
-    };
-    spec.link("base", base)
-        .link(
-            "door",
-            vec![Cuboid::new(DVec3::new(0.0, -t, 0.0), DVec3::new(w, 0.0, h))],
-        )
-        .joint(
-            JointSpec::new("door_hinge", "revolute", "base", "door")
-                .axis(DVec3::NEG_Z)
-                .limits(0.0, upper),
-        );
-    let truth = json!({
-        "schema": "articheck.truth/1",
-        "kind": "cabinet_door",
-        "seed": seed,
-        "scale": scale,
-        "diagonal": dims.diagonal(),
-        "expect_codes": [],
-        "joints": {
-            "door_hinge": {
-                "first_contact": {"upper": q_star, "lower": null},
-                "contact_links": ["door", "base"],
-                "status": {"upper": "limit-past-contact", "lower": "ok"},
-                "why": "the door's outer far corner reaches the wall plane x = -c at q* = acos(-c/R) - atan2(t, W)"
-            }
-        },
-        "rest_contacts": [["door", "base"]],
-    });
-    (spec, truth)
-}
-
 /// A drawer with clearance `g` all round, sliding along −y (positive pulls it
 /// out). Pushed in, its back hits the carcass back panel after travel `gb`.
 pub fn drawer(scale: f64, seed: u64, name: &str) -> (AssetSpec, Value) {
@@ -159,7 +109,7 @@ pub fn drawer(scale: f64, seed: u64, name: &str) -> (AssetSpec, Value) {
             "drawer_slide": {
                 "first_contact": {"upper": null, "lower": -gb},
                 "contact_links": ["drawer", "base"],
-                "status": {"upper": "ok", "lower": "limit-past-contact"},
+                "status": {"upper": "free-past-limit", "lower": "limit-past-contact"},
                 "why": "pushed in, the drawer back (y = D - p - gb) meets the back panel (y = D - p) after travel gb"
             }
         },

@@ -3,6 +3,8 @@
 pub mod broken;
 pub mod builder;
 pub mod cabinet;
+pub mod contact;
+pub mod mechanisms;
 
 use std::path::{Path, PathBuf};
 
@@ -41,16 +43,31 @@ pub fn generate(kind: &str, out: &Path, seed: u64) -> Result<Vec<PathBuf>, Strin
             .map_err(io)
     };
     match kind {
-        "cabinet_door" => one(cabinet::door(1.0, seed, "cabinet_door"), "cabinet_door"),
+        "cabinet_door" => one(
+            mechanisms::door_at_scale(1.0, "cabinet_door"),
+            "cabinet_door",
+        ),
         "cabinet_drawer" => one(
             cabinet::drawer(1.0, seed, "cabinet_drawer"),
             "cabinet_drawer",
         ),
-        "broken" => broken::write_all(&out.join("broken")).map_err(io),
-        "all" => {
+        "sweep" => {
             let mut v = Vec::new();
-            for k in KINDS.iter().filter(|k| k.name != "all") {
-                v.extend(generate(k.name, out, seed)?);
+            for (dir, scenario) in mechanisms::all() {
+                v.extend(one(scenario, dir)?);
+            }
+            Ok(v)
+        }
+        "broken" => broken::write_all(&out.join("broken")).map_err(io),
+        "defaults" | "all" => {
+            let mut v = Vec::new();
+            let kinds: &[&str] = if kind == "all" {
+                &["cabinet_door", "cabinet_drawer", "sweep", "broken"]
+            } else {
+                &["cabinet_door", "cabinet_drawer", "sweep"]
+            };
+            for k in kinds {
+                v.extend(generate(k, out, seed)?);
             }
             Ok(v)
         }

@@ -9,6 +9,7 @@
 //! Thin panels are therefore not tunnelled through.
 
 pub mod calibrate;
+pub mod exact;
 pub mod rest;
 pub mod rules;
 pub mod topology;
@@ -37,7 +38,11 @@ pub struct SweepOptions {
 
 impl Default for SweepOptions {
     fn default() -> Self {
-        SweepOptions { tolerance: None, step: None, max_samples: 200_000 }
+        SweepOptions {
+            tolerance: None,
+            step: None,
+            max_samples: 200_000,
+        }
     }
 }
 
@@ -166,22 +171,59 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
         if j.kind == JointType::Fixed {
             continue;
         }
-        let mut ctx = JointContext { world: &mut world, kin, reference: &reference, rest: &rest_contacts, rest_index: &rest_index, tol_w, step_w, options };
+        let mut ctx = JointContext {
+            world: &mut world,
+            kin,
+            reference: &reference,
+            rest: &rest_contacts,
+            rest_index: &rest_index,
+            tol_w,
+            step_w,
+            options,
+        };
         sweeps.push(ctx.sweep(ji, j));
     }
     let names = |f: &dyn Fn(&world::LinkShape) -> bool| -> Vec<String> {
-        world.shapes.iter().enumerate().filter(|(_, s)| s.as_ref().is_some_and(f)).map(|(i, _)| kin.link_names[i].clone()).collect()
+        world
+            .shapes
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.as_ref().is_some_and(f))
+            .map(|(i, _)| kin.link_names[i].clone())
+            .collect()
     };
     let sweep_setup = SweepSetup {
         tolerance,
         diagonal,
-        reference: kin.order.iter().filter_map(|&ji| kin.joints[ji].as_ref().filter(|j| j.kind != JointType::Fixed).map(|j| (j.name.clone(), reference[ji]))).collect(),
-        clamped: clamped.iter().map(|&ji| kin.joints[ji].as_ref().map(|j| j.name.clone()).unwrap_or_default()).collect(),
+        reference: kin
+            .order
+            .iter()
+            .filter_map(|&ji| {
+                kin.joints[ji]
+                    .as_ref()
+                    .filter(|j| j.kind != JointType::Fixed)
+                    .map(|j| (j.name.clone(), reference[ji]))
+            })
+            .collect(),
+        clamped: clamped
+            .iter()
+            .map(|&ji| {
+                kin.joints[ji]
+                    .as_ref()
+                    .map(|j| j.name.clone())
+                    .unwrap_or_default()
+            })
+            .collect(),
         visual_geometry: names(&|s| s.from_visual),
         open_meshes: names(&|s| !s.closed),
         time_ms: t0.elapsed().as_secs_f64() * 1e3,
     };
-    Some(SweepReport { sweep_setup, rest_contacts, copies, sweeps })
+    Some(SweepReport {
+        sweep_setup,
+        rest_contacts,
+        copies,
+        sweeps,
+    })
 }
 
 fn key(a: usize, b: usize) -> (usize, usize) {
@@ -227,14 +269,22 @@ fn rigid_groups(kin: &Kinematics) -> Vec<usize> {
     (0..group.len()).map(|i| find(&mut group, i)).collect()
 }
 
-fn find_rest_contacts(world: &mut World, kin: &Kinematics, rigid: &[usize], tol_w: f32) -> Vec<RestContact> {
-    let touching: HashSet<(usize, usize)> = world
-        .intersecting()
+fn find_rest_contacts(
+    world: &mut World,
+    kin: &Kinematics,
+    rigid: &[usize],
+    tol_w: f32,
+) -> Vec<RestContact> {
+    let candidates = world.candidates();
+    let touching: HashSet<(usize, usize)> = candidates
         .into_iter()
-        .filter(|((_, va), (_, vb))| *va == Variant::Plain && *vb == Variant::Plain)
-        .map(|((a, _), (b, _))| key(a, b))
+        .filter(|((a, va), (b, vb))| *va == Variant::Plain && *vb == Variant::Plain && a < b)
+        .map(|((a, _), (b, _))| (a, b))
+        .filter(|&(a, b)| world.intersects(a, Variant::Plain, b, Variant::Plain))
         .collect();
-    let links: Vec<usize> = (0..kin.link_names.len()).filter(|&l| world.has_shape(l)).collect();
+    let links: Vec<usize> = (0..kin.link_names.len())
+        .filter(|&l| world.has_shape(l))
+        .collect();
     let depth = |mut l: usize| {
         let mut d = 0;
         while let Some(j) = kin.parent_joint[l].and_then(|j| kin.joints[j].as_ref()) {
@@ -257,7 +307,11 @@ fn find_rest_contacts(world: &mut World, kin: &Kinematics, rigid: &[usize], tol_
                 continue;
             }
             // Erode the deeper link: usually the moving part resting against its body.
-            let (x, y) = if depth(a) > depth(b) || (depth(a) == depth(b) && a > b) { (a, b) } else { (b, a) };
+            let (x, y) = if depth(a) > depth(b) || (depth(a) == depth(b) && a > b) {
+                (a, b)
+            } else {
+                (b, a)
+            };
             let mut rc = rest::measure(world, x, y, tol_w, contained);
             if contained {
                 rc.overlap = None;
@@ -283,14 +337,18 @@ fn find_copies(world: &World, rest: &[RestContact], tol_w: f32) -> Vec<CopyFindi
         let (kind, reason) = match (cov[0] >= copy, cov[1] >= copy) {
             (true, true) => ("fused", "both links hold the same geometry".to_string()),
             (true, false) => ("ghost", format!("`{}` holds a copy of it", r.links[1])),
-            (false, true) => ("fused", format!("its mesh also carries `{}`'s geometry", r.links[1])),
-            (false, false) if r.kind == "inseparable" => (
+            (false, true) => (
                 "fused",
-                format!("their overlap at rest is too deep to separate (eroding it by {:.0}% of its size is not enough)", rest::MAX_EROSION * 100.0),
+                format!("its mesh also carries `{}`'s geometry", r.links[1]),
             ),
             _ => continue,
         };
-        out.push(CopyFinding { links: r.links.clone(), kind, coverage: cov, reason });
+        out.push(CopyFinding {
+            links: r.links.clone(),
+            kind,
+            coverage: cov,
+            reason,
+        });
     }
     out
 }
@@ -313,8 +371,10 @@ enum PairTest {
     Plain(usize, usize),
     /// A rest pair: the eroded copy of `.0` against `.1`.
     Eroded(usize, usize),
-    /// A rest pair no erosion separates: vertex depth beyond the rest depth `.2`.
-    Depth(usize, usize, f32),
+    /// A rest pair no erosion separates: some vertex deeper than at rest by more
+    /// than the tolerance (depths in the rest contact `.2`), or the rest of `.1`
+    /// crossed exactly.
+    Depth(usize, usize, usize),
 }
 
 impl PairTest {
@@ -341,10 +401,19 @@ impl JointContext<'_> {
             reference: self.reference[ji],
             free: None,
             searched: None,
-            first_contact: Directions { upper: None, lower: None },
-            status: Directions { upper: Status::NotSwept, lower: Status::NotSwept },
+            first_contact: Directions {
+                upper: None,
+                lower: None,
+            },
+            status: Directions {
+                upper: Status::NotSwept,
+                lower: Status::NotSwept,
+            },
             reason: None,
-            moving_links: moving.iter().map(|&l| self.kin.link_names[l].clone()).collect(),
+            moving_links: moving
+                .iter()
+                .map(|&l| self.kin.link_names[l].clone())
+                .collect(),
             tolerance_q: 0.0,
             pairs: 0,
             samples: 0,
@@ -366,7 +435,11 @@ impl JointContext<'_> {
         let reach = self.reach(j, &moving, &axis_w);
         let rotational = j.kind.is_rotational();
         // Joint travel that moves the farthest surface point by one world unit.
-        let per_unit = if rotational { 1.0 / reach.max(1e-9) } else { 1.0 / self.world.scale };
+        let per_unit = if rotational {
+            1.0 / reach.max(1e-9)
+        } else {
+            1.0 / self.world.scale
+        };
         out.tolerance_q = self.tol_w as f64 * per_unit;
         let r = self.reference[ji];
         let (limits, ends) = self.search_ranges(j, r, &moving);
@@ -381,7 +454,11 @@ impl JointContext<'_> {
             }
             match self.first_contact(ji, &pairs, r, end, per_unit) {
                 None => {
-                    status[d] = if (end - limit).abs() > CLASSIFY_SLACK * out.tolerance_q { Status::FreePastLimit } else { Status::Ok };
+                    status[d] = if (end - limit).abs() > CLASSIFY_SLACK * out.tolerance_q {
+                        Status::FreePastLimit
+                    } else {
+                        Status::Ok
+                    };
                 }
                 Some((q, hit)) => {
                     free[d] = q;
@@ -403,8 +480,14 @@ impl JointContext<'_> {
         }
         let [lower_c, upper_c] = contacts;
         out.free = Some(free);
-        out.first_contact = Directions { upper: upper_c, lower: lower_c };
-        out.status = Directions { upper: status[1], lower: status[0] };
+        out.first_contact = Directions {
+            upper: upper_c,
+            lower: lower_c,
+        };
+        out.status = Directions {
+            upper: status[1],
+            lower: status[0],
+        };
         out.samples = self.world.pose_queries - q0;
         out.pair_tests = self.world.pair_tests - t0_tests;
         out.time_ms = t0.elapsed().as_secs_f64() * 1e3;
@@ -416,7 +499,10 @@ impl JointContext<'_> {
             return Some("mimic follower: it moves with its leader's sweep".into());
         }
         if !j.kind.is_single_dof() {
-            return Some(format!("{} joints have no single range to sweep", j.kind.name()));
+            return Some(format!(
+                "{} joints have no single range to sweep",
+                j.kind.name()
+            ));
         }
         if j.axis.is_none() {
             return Some("zero or non-finite axis".into());
@@ -429,7 +515,9 @@ impl JointContext<'_> {
 
     /// Every pair whose relative pose changes when joint `ji` moves.
     fn pairs(&self, ji: usize, moving: &[usize]) -> Vec<PairTest> {
-        let shaped: Vec<usize> = (0..self.kin.link_names.len()).filter(|&l| self.world.has_shape(l)).collect();
+        let shaped: Vec<usize> = (0..self.kin.link_names.len())
+            .filter(|&l| self.world.has_shape(l))
+            .collect();
         let is_moving: HashSet<usize> = moving.iter().copied().collect();
         let mut candidates: Vec<(usize, usize)> = Vec::new();
         for &m in moving.iter().filter(|m| self.world.has_shape(**m)) {
@@ -445,10 +533,16 @@ impl JointContext<'_> {
             self.kin.link_poses(&q)
         };
         let rest = self.kin.link_poses(self.reference);
-        let inner: Vec<usize> = moving.iter().copied().filter(|m| self.world.has_shape(*m)).collect();
+        let inner: Vec<usize> = moving
+            .iter()
+            .copied()
+            .filter(|m| self.world.has_shape(*m))
+            .collect();
         for (i, &a) in inner.iter().enumerate() {
             for &b in &inner[i + 1..] {
-                if let (Some(ra), Some(rb), Some(pa), Some(pb)) = (rest[a], rest[b], probe[a], probe[b]) {
+                if let (Some(ra), Some(rb), Some(pa), Some(pb)) =
+                    (rest[a], rest[b], probe[a], probe[b])
+                {
                     let before = ra.inverse() * rb;
                     let after = pa.inverse() * pb;
                     if !affine_close(&before, &after) {
@@ -459,11 +553,17 @@ impl JointContext<'_> {
         }
         candidates
             .into_iter()
-            .filter_map(|(a, b)| match self.rest_index.get(&key(a, b)).map(|&i| &self.rest[i]) {
-                None => Some(PairTest::Plain(a, b)),
-                Some(rc) if rc.erosion.is_some() => Some(PairTest::Eroded(rc.index.0, rc.index.1)),
-                Some(rc) => rc.rest_depth.map(|d| PairTest::Depth(rc.index.0, rc.index.1, d)),
-            })
+            .filter_map(
+                |(a, b)| match self.rest_index.get(&key(a, b)).map(|&i| &self.rest[i]) {
+                    None => Some(PairTest::Plain(a, b)),
+                    Some(rc) if rc.erosion.is_some() => {
+                        Some(PairTest::Eroded(rc.index.0, rc.index.1))
+                    }
+                    Some(rc) => rc.rest_depths.as_ref().map(|_| {
+                        PairTest::Depth(rc.index.0, rc.index.1, self.rest_index[&key(a, b)])
+                    }),
+                },
+            )
             .collect()
     }
 
@@ -471,7 +571,9 @@ impl JointContext<'_> {
         let poses = self.kin.link_poses(self.reference);
         let parent = poses[j.parent].unwrap_or(DAffine3::IDENTITY);
         let frame = parent * j.origin;
-        let axis = frame.transform_vector3(j.axis.unwrap_or(DVec3::X)).normalize_or_zero();
+        let axis = frame
+            .transform_vector3(j.axis.unwrap_or(DVec3::X))
+            .normalize_or_zero();
         (frame.translation * self.world.scale, axis)
     }
 
@@ -480,7 +582,9 @@ impl JointContext<'_> {
         let poses = self.kin.link_poses(self.reference);
         let mut r: f64 = 0.0;
         for &m in moving {
-            let (Some(s), Some(p)) = (&self.world.shapes[m], poses[m]) else { continue };
+            let (Some(s), Some(p)) = (&self.world.shapes[m], poses[m]) else {
+                continue;
+            };
             let p = DAffine3::from_mat3_translation(p.matrix3, p.translation * self.world.scale);
             for v in &s.vertices {
                 let w = p.transform_point3(v.as_dvec3()) - *origin;
@@ -497,7 +601,9 @@ impl JointContext<'_> {
         let turn = std::f64::consts::TAU;
         match (&j.kind, j.limits) {
             (JointType::Continuous, _) => ((r - turn, r + turn), (r - turn, r + turn)),
-            (JointType::Revolute, Some((lo, hi))) => ((lo, hi), ((r - turn).min(lo), (r + turn).max(hi))),
+            (JointType::Revolute, Some((lo, hi))) => {
+                ((lo, hi), ((r - turn).min(lo), (r + turn).max(hi)))
+            }
             (_, Some((lo, hi))) => {
                 let extra = (hi - lo) + self.extent(moving);
                 ((lo, hi), (lo - extra, hi + extra))
@@ -510,8 +616,14 @@ impl JointContext<'_> {
         let mut d: f64 = 0.0;
         for &m in moving {
             if let Some(s) = &self.world.shapes[m] {
-                let lo = s.vertices.iter().fold(glam::Vec3::splat(f32::INFINITY), |a, v| a.min(*v));
-                let hi = s.vertices.iter().fold(glam::Vec3::splat(f32::NEG_INFINITY), |a, v| a.max(*v));
+                let lo = s
+                    .vertices
+                    .iter()
+                    .fold(glam::Vec3::splat(f32::INFINITY), |a, v| a.min(*v));
+                let hi = s
+                    .vertices
+                    .iter()
+                    .fold(glam::Vec3::splat(f32::NEG_INFINITY), |a, v| a.max(*v));
                 d = d.max((hi - lo).length() as f64);
             }
         }
@@ -520,7 +632,14 @@ impl JointContext<'_> {
 
     /// The first colliding value between `from` (collision-free) and `to`, to
     /// [`RESOLUTION`], with the pair that collides there.
-    fn first_contact(&mut self, ji: usize, pairs: &[PairTest], from: f64, to: f64, per_unit: f64) -> Option<(f64, Hit)> {
+    fn first_contact(
+        &mut self,
+        ji: usize,
+        pairs: &[PairTest],
+        from: f64,
+        to: f64,
+        per_unit: f64,
+    ) -> Option<(f64, Hit)> {
         let dir = (to - from).signum();
         let mut q = self.reference.to_vec();
         let mut last_free = from;
@@ -530,7 +649,11 @@ impl JointContext<'_> {
         loop {
             let gap = self.gap(pairs);
             let advance = self.step_w.max(gap) * per_unit;
-            let next = if dir > 0.0 { (last_free + advance).min(to) } else { (last_free - advance).max(to) };
+            let next = if dir > 0.0 {
+                (last_free + advance).min(to)
+            } else {
+                (last_free - advance).max(to)
+            };
             q[ji] = next;
             self.world.set_configuration(&q);
             if let Some(hit) = self.colliding(pairs) {
@@ -544,7 +667,14 @@ impl JointContext<'_> {
         }
     }
 
-    fn bisect(&mut self, ji: usize, pairs: &[PairTest], mut free: f64, mut hit_q: f64, mut hit: Hit) -> (f64, Hit) {
+    fn bisect(
+        &mut self,
+        ji: usize,
+        pairs: &[PairTest],
+        mut free: f64,
+        mut hit_q: f64,
+        mut hit: Hit,
+    ) -> (f64, Hit) {
         let mut q = self.reference.to_vec();
         while (hit_q - free).abs() > RESOLUTION {
             let mid = 0.5 * (free + hit_q);
@@ -577,26 +707,41 @@ impl JointContext<'_> {
     }
 
     fn colliding(&mut self, pairs: &[PairTest]) -> Option<Hit> {
-        let hits: HashSet<((usize, Variant), (usize, Variant))> = self
-            .world
-            .intersecting()
-            .into_iter()
-            .flat_map(|(a, b)| [(a, b), (b, a)])
-            .collect();
-        self.world.pair_tests += pairs.len();
+        let candidates = self.world.candidates();
+        let test = |w: &mut World, a: (usize, Variant), b: (usize, Variant)| {
+            candidates.contains(&(a, b)) && w.intersects(a.0, a.1, b.0, b.1)
+        };
         for &p in pairs {
             let hit = match p {
                 PairTest::Plain(a, b) => {
-                    hits.contains(&((a, Variant::Plain), (b, Variant::Plain))) || self.world.contains(a, b)
+                    test(self.world, (a, Variant::Plain), (b, Variant::Plain))
+                        || self.world.contains(a, b)
                 }
                 PairTest::Eroded(a, b) => {
-                    hits.contains(&((a, Variant::ErodedFor(b)), (b, Variant::RestPartFor(a))))
-                        || hits.contains(&((a, Variant::Plain), (b, Variant::OtherPartFor(a))))
+                    test(
+                        self.world,
+                        (a, Variant::ErodedFor(b)),
+                        (b, Variant::RestPartFor(a)),
+                    ) || test(
+                        self.world,
+                        (a, Variant::Plain),
+                        (b, Variant::OtherPartFor(a)),
+                    )
                 }
-                PairTest::Depth(a, b, rest) => self
-                    .world
-                    .vertex_depth(a, b, rest::DEPTH_SAMPLES)
-                    .is_some_and(|d| d > rest + self.tol_w),
+                PairTest::Depth(a, b, r) => {
+                    let tol = self.tol_w;
+                    test(
+                        self.world,
+                        (a, Variant::Plain),
+                        (b, Variant::OtherPartFor(a)),
+                    ) || match (
+                        self.world.vertex_depths(a, b, rest::DEPTH_SAMPLES),
+                        &self.rest[r].rest_depths,
+                    ) {
+                        (Some(now), Some(then)) => now.iter().zip(then).any(|(n, t)| *n > *t + tol),
+                        _ => false,
+                    }
+                }
             };
             if hit {
                 return Some(Hit { test: p });
@@ -612,19 +757,41 @@ impl JointContext<'_> {
         let moving: HashSet<usize> = self.kin.moving_links(ji).into_iter().collect();
         let (a, b) = hit.test.links();
         let point = match hit.test {
-            PairTest::Plain(..) => self.world.contact_point(a, Variant::Plain, b, Variant::Plain),
-            PairTest::Depth(..) => self.world.contact_point(a, Variant::Plain, b, Variant::Plain),
+            PairTest::Plain(..) => self
+                .world
+                .contact_point(a, Variant::Plain, b, Variant::Plain),
+            PairTest::Depth(..) => self
+                .world
+                .contact_point(a, Variant::Plain, b, Variant::OtherPartFor(a))
+                .or_else(|| {
+                    self.world
+                        .contact_point(a, Variant::Plain, b, Variant::Plain)
+                }),
             PairTest::Eroded(..) => self
                 .world
                 .contact_point(a, Variant::Plain, b, Variant::OtherPartFor(a))
-                .or_else(|| self.world.contact_point(a, Variant::ErodedFor(b), b, Variant::RestPartFor(a))),
+                .or_else(|| {
+                    self.world
+                        .contact_point(a, Variant::ErodedFor(b), b, Variant::RestPartFor(a))
+                }),
         }
         .unwrap_or([f64::NAN; 3]);
         let (m, o) = if moving.contains(&a) { (a, b) } else { (b, a) };
-        Contact { q: q_hit, links: [self.kin.link_names[m].clone(), self.kin.link_names[o].clone()], point }
+        Contact {
+            q: q_hit,
+            links: [
+                self.kin.link_names[m].clone(),
+                self.kin.link_names[o].clone(),
+            ],
+            point,
+        }
     }
 }
 
 fn affine_close(a: &DAffine3, b: &DAffine3) -> bool {
-    (a.translation - b.translation).length() < 1e-9 && (a.matrix3 - b.matrix3).to_cols_array().iter().all(|v| v.abs() < 1e-9)
+    (a.translation - b.translation).length() < 1e-9
+        && (a.matrix3 - b.matrix3)
+            .to_cols_array()
+            .iter()
+            .all(|v| v.abs() < 1e-9)
 }

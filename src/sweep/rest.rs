@@ -31,7 +31,7 @@ pub struct RestContact {
     /// when that depth grows by more than the tolerance. `None` for open shells,
     /// whose pair then cannot be tracked (`tracked: false`).
     #[serde(skip)]
-    pub rest_depth: Option<f32>,
+    pub rest_depths: Option<Vec<f32>>,
     /// Whether the sweep can tell when this overlap grows.
     pub tracked: bool,
 }
@@ -44,12 +44,22 @@ pub const MAX_EROSION: f64 = 0.1;
 
 /// Measures the rest overlap of `a` against `b` (both already posed at the
 /// reference) and installs the eroded copy used for the sweep.
-pub fn measure(world: &mut World, a: usize, b: usize, tolerance_world: f32, contained: bool) -> RestContact {
-    let names = [world.kin.link_names[a].clone(), world.kin.link_names[b].clone()];
+pub fn measure(
+    world: &mut World,
+    a: usize,
+    b: usize,
+    tolerance_world: f32,
+    contained: bool,
+) -> RestContact {
+    let names = [
+        world.kin.link_names[a].clone(),
+        world.kin.link_names[b].clone(),
+    ];
     let size = part_size(world, a);
     let max = (MAX_EROSION * size) as f32;
     let separated_at = |w: &mut World, depth: f32| -> bool {
-        w.add_eroded_probe(a, depth) && !w.surfaces_intersect(a, Variant::ErodedFor(PROBE), b)
+        w.add_eroded_probe(a, depth)
+            && !w.intersects(a, Variant::ErodedFor(PROBE), b, Variant::Plain)
     };
     // Outward normals shrink the part for a positive depth; open shells with
     // inward normals need the other sign.
@@ -70,7 +80,9 @@ pub fn measure(world: &mut World, a: usize, b: usize, tolerance_world: f32, cont
         }
         None
     };
-    let found = bracket(world, 1.0).map(|b| (1.0, b)).or_else(|| bracket(world, -1.0).map(|b| (-1.0, b)));
+    let found = bracket(world, 1.0)
+        .map(|b| (1.0, b))
+        .or_else(|| bracket(world, -1.0).map(|b| (-1.0, b)));
     let (overlap, erosion) = match found {
         None => (None, None),
         Some((s, (lo, hi))) => {
@@ -83,7 +95,10 @@ pub fn measure(world: &mut World, a: usize, b: usize, tolerance_world: f32, cont
                     lo = mid;
                 }
             }
-            (Some(hi as f64 / world.scale), Some(s * (hi + tolerance_world)))
+            (
+                Some(hi as f64 / world.scale),
+                Some(s * (hi + tolerance_world)),
+            )
         }
     };
     world.drop_probe();
@@ -93,30 +108,64 @@ pub fn measure(world: &mut World, a: usize, b: usize, tolerance_world: f32, cont
         Some(d) if d * world.scale <= tolerance_world as f64 => "touching",
         Some(_) => "overlapping",
     };
-    let rest_depth = if erosion.is_none() { world.vertex_depth(a, b, DEPTH_SAMPLES) } else { None };
+    let rest_depths = if erosion.is_none() {
+        world.vertex_depths(a, b, DEPTH_SAMPLES)
+    } else {
+        None
+    };
+    let deepest = rest_depths
+        .as_ref()
+        .map(|d| d.iter().copied().fold(0.0f32, f32::max));
     if let Some(e) = erosion {
         world.add_eroded(a, b, e);
-        // Only b's triangles near a keep the tolerant, eroded test; the rest of b
-        // is tested exactly, so a new contact elsewhere (a door reaching a wall of
-        // the body it rests in) is found where the surfaces meet.
-        world.add_split(b, a, tolerance_world + (overlap.unwrap_or(0.0) * world.scale) as f32);
     }
-    let tracked = erosion.is_some() || rest_depth.is_some();
-    RestContact { links: names, overlap: overlap.or(rest_depth.map(|d| d as f64 / world.scale)), kind, contained, index: (a, b), erosion, rest_depth, tracked }
+    if erosion.is_some() || rest_depths.is_some() {
+        // Only b's triangles near a keep the tolerant test; the rest of b is tested
+        // exactly, so a new contact elsewhere (a door reaching a wall of the body it
+        // rests in) is found where the surfaces meet.
+        let overlap_w = overlap
+            .map(|o| (o * world.scale) as f32)
+            .or(deepest)
+            .unwrap_or(0.0);
+        world.add_split(b, a, tolerance_world + overlap_w);
+    }
+    let tracked = erosion.is_some() || rest_depths.is_some();
+    RestContact {
+        links: names,
+        overlap: overlap.or(deepest.map(|d| d as f64 / world.scale)),
+        kind,
+        contained,
+        index: (a, b),
+        erosion,
+        rest_depths,
+        tracked,
+    }
 }
 
 fn part_size(world: &World, link: usize) -> f64 {
-    let Some(s) = &world.shapes[link] else { return 0.0 };
-    let lo = s.vertices.iter().fold(glam::Vec3::splat(f32::INFINITY), |a, v| a.min(*v));
-    let hi = s.vertices.iter().fold(glam::Vec3::splat(f32::NEG_INFINITY), |a, v| a.max(*v));
+    let Some(s) = &world.shapes[link] else {
+        return 0.0;
+    };
+    let lo = s
+        .vertices
+        .iter()
+        .fold(glam::Vec3::splat(f32::INFINITY), |a, v| a.min(*v));
+    let hi = s
+        .vertices
+        .iter()
+        .fold(glam::Vec3::splat(f32::NEG_INFINITY), |a, v| a.max(*v));
     (hi - lo).length() as f64
 }
 
 /// Fraction (by area) of `a`'s surface lying within `tol` (world units) of `b`'s
 /// surface at the current poses, estimated on up to `samples` triangle centroids.
 pub fn coverage(world: &World, a: usize, b: usize, tol: f32, samples: usize) -> f64 {
-    let (Some(sa), Some(sb)) = (&world.shapes[a], &world.shapes[b]) else { return 0.0 };
-    let (Some(pa), Some(pb)) = (world.pose(a), world.pose(b)) else { return 0.0 };
+    let (Some(sa), Some(sb)) = (&world.shapes[a], &world.shapes[b]) else {
+        return 0.0;
+    };
+    let (Some(pa), Some(pb)) = (world.pose(a), world.pose(b)) else {
+        return 0.0;
+    };
     let stride = sa.triangles.len().div_ceil(samples.max(1)).max(1);
     let (mut near, mut total) = (0.0f64, 0.0f64);
     for t in sa.triangles.iter().step_by(stride) {

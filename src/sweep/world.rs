@@ -10,15 +10,19 @@ use super::topology;
 use crate::model::Asset;
 use crate::model::Kinematics;
 use glam::{DAffine3, Vec3};
-use rapier3d::geometry::{ActiveCollisionTypes, ColliderBuilder, ColliderHandle, ColliderSet, SharedShape, TriMeshFlags};
+use rapier3d::geometry::{
+    ActiveCollisionTypes, ColliderBuilder, ColliderHandle, ColliderSet, SharedShape, TriMeshFlags,
+};
 use rapier3d::parry::bounding_volume::BoundingVolume;
 use rapier3d::parry::math::Pose;
 use rapier3d::parry::query;
 use rapier3d::pipeline::CollisionPipeline;
-use rapier3d::prelude::{BroadPhaseBvh, IslandManager, NarrowPhase, RigidBodyBuilder, RigidBodyHandle, RigidBodySet};
+use rapier3d::prelude::{
+    BroadPhaseBvh, IslandManager, NarrowPhase, RigidBodyBuilder, RigidBodyHandle, RigidBodySet,
+};
 use std::collections::HashMap;
 
-pub const WORLD_SIZE: f64 = 1000.0;
+pub const WORLD_SIZE: f64 = 100_000.0;
 
 /// The `other` index of probe copies made by [`World::add_eroded_probe`].
 pub const PROBE: usize = usize::MAX;
@@ -62,6 +66,8 @@ pub struct World {
     narrow: NarrowPhase,
     /// Poses of the last query, in world units.
     poses: Vec<Option<Pose>>,
+    /// The same in double precision, for the exact triangle tests.
+    poses64: Vec<Option<DAffine3>>,
     pub pose_queries: usize,
     pub pair_tests: usize,
     /// Distance (world units) a vertex must be inside another mesh to count as contained.
@@ -81,10 +87,10 @@ impl World {
         let mut handle = HashMap::new();
         for link in 0..kin.link_names.len() {
             let (mesh, from_visual) = asset.collision_mesh(link);
-            let (v, t) = topology::clean(&mesh.vertices, &mesh.triangles);
-            let welded = crate::mesh::weld_vertices(&crate::mesh::TriMesh { vertices: v, triangles: t });
-            let vertices: Vec<Vec3> = welded.vertices.iter().map(|p| *p * scale as f32).collect();
-            let triangles = welded.triangles;
+            // Not welded: separate closed pieces that touch (a carcass's panels) must
+            // keep their own vertices, or erosion and inside tests mix them up.
+            let (v, triangles) = topology::clean(&mesh.vertices, &mesh.triangles);
+            let vertices: Vec<Vec3> = v.iter().map(|p| *p * scale as f32).collect();
             let closed = topology::is_closed(&triangles);
             let shape = if triangles.is_empty() {
                 None
@@ -101,7 +107,13 @@ impl World {
             owner.insert(c, (link, Variant::Plain));
             handle.insert((link, Variant::Plain), c);
             body_of.push(Some(body));
-            shapes.push(Some(LinkShape { vertices, triangles, closed, from_visual, shape }));
+            shapes.push(Some(LinkShape {
+                vertices,
+                triangles,
+                closed,
+                from_visual,
+                shape,
+            }));
         }
         let n = shapes.len();
         Some(World {
@@ -120,6 +132,7 @@ impl World {
             broad: BroadPhaseBvh::new(),
             narrow: NarrowPhase::new(),
             poses: vec![None; n],
+            poses64: vec![None; n],
             pose_queries: 0,
             pair_tests: 0,
             contain_margin: 0.0,
@@ -141,12 +154,22 @@ impl World {
         if self.handle.contains_key(&(link, Variant::ErodedFor(other))) {
             return true;
         }
-        let Some(s) = &self.shapes[link] else { return false };
-        let Some(shape) = trimesh(topology::erode(&s.vertices, &s.triangles, depth), s.triangles.clone(), false) else {
+        let Some(s) = &self.shapes[link] else {
             return false;
         };
-        let Some(body) = self.body_of[link] else { return false };
-        let c = self.colliders.insert_with_parent(sensor(shape.clone()), body, &mut self.bodies);
+        let Some(shape) = trimesh(
+            topology::erode(&s.vertices, &s.triangles, depth),
+            s.triangles.clone(),
+            false,
+        ) else {
+            return false;
+        };
+        let Some(body) = self.body_of[link] else {
+            return false;
+        };
+        let c = self
+            .colliders
+            .insert_with_parent(sensor(shape.clone()), body, &mut self.bodies);
         self.owner.insert(c, (link, Variant::ErodedFor(other)));
         self.handle.insert((link, Variant::ErodedFor(other)), c);
         self.eroded_shapes.insert((link, other), shape);
@@ -156,9 +179,15 @@ impl World {
     /// Splits `link` into the triangles within `near` (world units) of `other` at
     /// the current poses and the rest, as two colliders used only against `other`.
     pub fn add_split(&mut self, link: usize, other: usize, near: f32) {
-        let (Some(s), Some(o)) = (&self.shapes[link], &self.shapes[other]) else { return };
-        let (Some(pl), Some(po)) = (self.poses[link], self.poses[other]) else { return };
-        let Some(other_mesh) = o.shape.as_trimesh() else { return };
+        let (Some(s), Some(o)) = (&self.shapes[link], &self.shapes[other]) else {
+            return;
+        };
+        let (Some(pl), Some(po)) = (self.poses[link], self.poses[other]) else {
+            return;
+        };
+        let Some(other_mesh) = o.shape.as_trimesh() else {
+            return;
+        };
         let to_other = po.inv_mul(&pl);
         let mut rest = Vec::new();
         let mut far = Vec::new();
@@ -171,16 +200,26 @@ impl World {
             let aabb = tri.local_aabb().loosened(near);
             let close = other_mesh.bvh().intersect_aabb(&aabb).any(|i| {
                 let ot = other_mesh.triangle(i);
-                query::distance(&Pose::IDENTITY, &ot, &Pose::IDENTITY, &tri).is_ok_and(|d| d.distance <= near)
+                query::distance(&Pose::IDENTITY, &ot, &Pose::IDENTITY, &tri)
+                    .is_ok_and(|d| d.distance <= near)
             });
             if close { rest.push(*t) } else { far.push(*t) }
         }
-        for (tris, variant) in [(rest, Variant::RestPartFor(other)), (far, Variant::OtherPartFor(other))] {
+        for (tris, variant) in [
+            (rest, Variant::RestPartFor(other)),
+            (far, Variant::OtherPartFor(other)),
+        ] {
             if tris.is_empty() || self.handle.contains_key(&(link, variant)) {
                 continue;
             }
-            let (Some(shape), Some(body)) = (trimesh(s.vertices.clone(), tris, false), self.body_of[link]) else { continue };
-            let c = self.colliders.insert_with_parent(sensor(shape.clone()), body, &mut self.bodies);
+            let (Some(shape), Some(body)) =
+                (trimesh(s.vertices.clone(), tris, false), self.body_of[link])
+            else {
+                continue;
+            };
+            let c =
+                self.colliders
+                    .insert_with_parent(sensor(shape.clone()), body, &mut self.bodies);
             self.owner.insert(c, (link, variant));
             self.handle.insert((link, variant), c);
             self.part_shapes.insert((link, variant), shape);
@@ -190,8 +229,14 @@ impl World {
     /// A throw-away eroded copy of `link`, for measuring rest overlaps with direct
     /// queries (`Variant::ErodedFor(PROBE)`); no collider is created.
     pub fn add_eroded_probe(&mut self, link: usize, depth: f32) -> bool {
-        let Some(s) = &self.shapes[link] else { return false };
-        match trimesh(topology::erode(&s.vertices, &s.triangles, depth), s.triangles.clone(), false) {
+        let Some(s) = &self.shapes[link] else {
+            return false;
+        };
+        match trimesh(
+            topology::erode(&s.vertices, &s.triangles, depth),
+            s.triangles.clone(),
+            false,
+        ) {
             Some(shape) => {
                 self.eroded_shapes.insert((link, PROBE), shape);
                 true
@@ -208,9 +253,15 @@ impl World {
     pub fn set_configuration(&mut self, q: &[f64]) {
         let poses = self.kin.link_poses(q);
         for (link, body) in self.body_of.iter().enumerate() {
-            let (Some(body), Some(Some(p))) = (body, poses.get(link)) else { continue };
+            let (Some(body), Some(Some(p))) = (body, poses.get(link)) else {
+                continue;
+            };
             let pose = to_pose(p, self.scale);
             self.poses[link] = Some(pose);
+            self.poses64[link] = Some(DAffine3::from_mat3_translation(
+                p.matrix3,
+                p.translation * self.scale,
+            ));
             if let Some(b) = self.bodies.get_mut(*body) {
                 b.set_position(pose, true);
             }
@@ -228,12 +279,15 @@ impl World {
         self.pose_queries += 1;
     }
 
-    /// Pairs of colliders whose surfaces intersect after the last `set_configuration`.
-    pub fn intersecting(&self) -> Vec<((usize, Variant), (usize, Variant))> {
+    /// Pairs of colliders whose bounding volumes overlap after the last
+    /// `set_configuration` (rapier's broad phase), in both orders. The narrow
+    /// phase's own `intersecting` flag is not used: it was seen to go stale when
+    /// bisection jumps back and forth, so callers confirm with [`World::intersects`].
+    pub fn candidates(&self) -> std::collections::HashSet<((usize, Variant), (usize, Variant))> {
         self.narrow
             .intersection_pairs()
-            .filter(|(_, _, hit)| *hit)
             .filter_map(|(a, b, _)| Some((*self.owner.get(&a)?, *self.owner.get(&b)?)))
+            .flat_map(|(a, b)| [(a, b), (b, a)])
             .collect()
     }
 
@@ -245,7 +299,12 @@ impl World {
         // Three vertices spread over the inner mesh, each inside and clear of the
         // outer surface: one vertex alone misreads parts that merely touch.
         let inside = |w: &World, outer: usize, inner: usize| -> bool {
-            let (Some(so), Some(si), Some(po), Some(pi)) = (&w.shapes[outer], &w.shapes[inner], w.poses[outer], w.poses[inner]) else {
+            let (Some(so), Some(si), Some(po), Some(pi)) = (
+                &w.shapes[outer],
+                &w.shapes[inner],
+                w.poses[outer],
+                w.poses[inner],
+            ) else {
                 return false;
             };
             let n = si.vertices.len();
@@ -260,49 +319,69 @@ impl World {
         inside(self, a, b) || inside(self, b, a)
     }
 
-    /// How deep (world units) the vertices of one link lie inside the other's
-    /// closed mesh, at the last poses; up to `samples` vertices of each are used.
-    /// `None` when neither mesh is closed (no inside to measure).
-    pub fn vertex_depth(&mut self, a: usize, b: usize, samples: usize) -> Option<f32> {
-        let depth_in = |w: &World, outer: usize, inner: usize| -> Option<f32> {
+    /// How deep (world units) sampled vertices of each link lie inside the other's
+    /// closed mesh at the last poses (0 outside): up to `samples` vertices of each,
+    /// `a`'s first. `None` when neither mesh is closed (no inside to measure).
+    pub fn vertex_depths(&mut self, a: usize, b: usize, samples: usize) -> Option<Vec<f32>> {
+        let depths_in = |w: &World, outer: usize, inner: usize| -> Option<Vec<f32>> {
             let (so, si) = (w.shapes[outer].as_ref()?, w.shapes[inner].as_ref()?);
             if !so.closed {
                 return None;
             }
             let (po, pi) = (w.poses[outer]?, w.poses[inner]?);
             let stride = si.vertices.len().div_ceil(samples.max(1)).max(1);
-            let mut deepest = 0.0f32;
-            for v in si.vertices.iter().step_by(stride) {
-                let p = pi * *v;
-                let proj = so.shape.project_point(&po, p, false);
-                if proj.is_inside {
-                    deepest = deepest.max((proj.point - p).length());
-                }
-            }
-            Some(deepest)
+            Some(
+                si.vertices
+                    .iter()
+                    .step_by(stride)
+                    .map(|v| {
+                        let p = pi * *v;
+                        let proj = so.shape.project_point(&po, p, false);
+                        if proj.is_inside {
+                            (proj.point - p).length()
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect(),
+            )
         };
         self.pair_tests += 1;
-        match (depth_in(self, b, a), depth_in(self, a, b)) {
+        match (depths_in(self, b, a), depths_in(self, a, b)) {
             (None, None) => None,
-            (x, y) => Some(x.unwrap_or(0.0).max(y.unwrap_or(0.0))),
+            (x, y) => Some(
+                x.unwrap_or_default()
+                    .into_iter()
+                    .chain(y.unwrap_or_default())
+                    .collect(),
+            ),
         }
     }
 
-    /// Direct surface test of `a` (plain or eroded for `b`) against `b` at the last poses.
-    pub fn surfaces_intersect(&mut self, a: usize, variant: Variant, b: usize) -> bool {
+    /// Direct surface test of two copies at the last poses.
+    pub fn intersects(&mut self, a: usize, va: Variant, b: usize, vb: Variant) -> bool {
         self.pair_tests += 1;
-        let shape_a = self.variant_shape(a, variant);
-        let (Some(sa), Some(sb), Some(pa), Some(pb)) = (shape_a, self.shapes[b].as_ref().map(|s| &s.shape), self.poses[a], self.poses[b]) else {
+        let (Some(sa), Some(sb), Some(pa), Some(pb)) = (
+            self.variant_shape(a, va),
+            self.variant_shape(b, vb),
+            self.poses64[a],
+            self.poses64[b],
+        ) else {
             return false;
         };
-        query::intersection_test(&pa, sa.as_ref(), &pb, sb.as_ref()).is_ok_and(|r| r.intersecting)
+        match (sa.as_trimesh(), sb.as_trimesh()) {
+            (Some(ma), Some(mb)) => super::exact::meshes_intersect(ma, &pa, mb, &pb),
+            _ => false,
+        }
     }
 
     fn variant_shape(&self, link: usize, variant: Variant) -> Option<&SharedShape> {
         match variant {
             Variant::Plain => self.shapes[link].as_ref().map(|s| &s.shape),
             Variant::ErodedFor(o) => self.eroded_shapes.get(&(link, o)),
-            Variant::RestPartFor(_) | Variant::OtherPartFor(_) => self.part_shapes.get(&(link, variant)),
+            Variant::RestPartFor(_) | Variant::OtherPartFor(_) => {
+                self.part_shapes.get(&(link, variant))
+            }
         }
     }
 
@@ -310,7 +389,9 @@ impl World {
     /// a lower bound of the distance between their surfaces.
     pub fn aabb_gap(&self, a: usize, b: usize) -> f64 {
         let bound = |l: usize| Some(self.shapes[l].as_ref()?.shape.compute_aabb(&self.poses[l]?));
-        let (Some(x), Some(y)) = (bound(a), bound(b)) else { return 0.0 };
+        let (Some(x), Some(y)) = (bound(a), bound(b)) else {
+            return 0.0;
+        };
         let d = (x.mins - y.maxs).max(y.mins - x.maxs).max(Vec3::ZERO);
         d.length() as f64
     }
@@ -344,7 +425,11 @@ fn sensor(shape: SharedShape) -> ColliderBuilder {
 /// Pseudo-normals (ORIENTED) only for closed meshes: on open shells they would
 /// claim an inside that does not exist.
 fn trimesh(vertices: Vec<Vec3>, triangles: Vec<[u32; 3]>, oriented: bool) -> Option<SharedShape> {
-    let flags = if oriented { TriMeshFlags::ORIENTED } else { TriMeshFlags::empty() };
+    let flags = if oriented {
+        TriMeshFlags::ORIENTED
+    } else {
+        TriMeshFlags::empty()
+    };
     SharedShape::trimesh_with_flags(vertices, triangles, flags).ok()
 }
 

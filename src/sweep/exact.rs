@@ -1,0 +1,194 @@
+//! Exact mesh–mesh intersection: parry's BVHs pick candidate triangle pairs, and
+//! each pair is decided in double precision.
+//!
+//! parry's own TriMesh–TriMesh `intersection_test` reports sporadic false hits
+//! for long, thin triangles a fraction of a millimetre apart (seen on a 1 mm
+//! post 0.3 mm from a door face, on and off from one angle to the next), which
+//! would move a first contact by a whole step. Touching counts as intersecting.
+
+use glam::{DAffine3, DVec3};
+use rapier3d::parry::bounding_volume::BoundingVolume;
+use rapier3d::parry::math::Pose;
+use rapier3d::parry::shape::TriMesh;
+
+/// Whether mesh `a` posed at `pa` and mesh `b` at `pb` share a point (f64 poses
+/// in the same units as the meshes).
+pub fn meshes_intersect(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3) -> bool {
+    let ab = pa.inverse() * *pb;
+    let (_, rot, t) = ab.to_scale_rotation_translation();
+    let pose_ab = Pose::from_parts(t.as_vec3(), rot.as_quat().normalize());
+    // Loosen boxes so f32 rounding of the relative pose cannot drop a true pair.
+    let slack = 1e-3
+        + 1e-6 * (a.local_aabb().half_extents().length() + b.local_aabb().half_extents().length());
+    a.bvh()
+        .leaf_pairs(b.bvh(), |na, nb| {
+            na.aabb()
+                .loosened(slack)
+                .intersects(&nb.aabb().transform_by(&pose_ab))
+        })
+        .any(|(ia, ib)| {
+            let ta = corners(a, ia, &DAffine3::IDENTITY);
+            let tb = corners(b, ib, &ab);
+            triangles_intersect(&ta, &tb)
+        })
+}
+
+fn corners(m: &TriMesh, i: u32, t: &DAffine3) -> [DVec3; 3] {
+    let tri = m.triangle(i);
+    [tri.a, tri.b, tri.c].map(|p| t.transform_point3(p.as_dvec3()))
+}
+
+/// Closed-triangle intersection (Möller's interval test, with the coplanar case
+/// done in 2D).
+pub fn triangles_intersect(t1: &[DVec3; 3], t2: &[DVec3; 3]) -> bool {
+    let n1 = (t1[1] - t1[0]).cross(t1[2] - t1[0]);
+    let n2 = (t2[1] - t2[0]).cross(t2[2] - t2[0]);
+    if n1.length_squared() == 0.0 || n2.length_squared() == 0.0 {
+        return false; // degenerate: no area to touch
+    }
+    let d2 = t2.map(|p| snap(n1.dot(p - t1[0]), n1, t2));
+    if same_side(&d2) {
+        return false;
+    }
+    let d1 = t1.map(|p| snap(n2.dot(p - t2[0]), n2, t1));
+    if same_side(&d1) {
+        return false;
+    }
+    if d1.iter().all(|&d| d == 0.0) {
+        return coplanar_intersect(t1, t2, n1);
+    }
+    let dir = n1.cross(n2);
+    let axis = dir.abs().max_position();
+    let (a0, a1) = interval(t1, &d1, axis);
+    let (b0, b1) = interval(t2, &d2, axis);
+    a0 <= b1 && b0 <= a1
+}
+
+/// Signed distances this close to zero (relative to the triangle's size) are
+/// rounding, not separation.
+fn snap(d: f64, n: DVec3, t: &[DVec3; 3]) -> f64 {
+    let size = (t[1] - t[0])
+        .length()
+        .max((t[2] - t[0]).length())
+        .max((t[2] - t[1]).length());
+    if d.abs() <= 1e-12 * n.length() * size {
+        0.0
+    } else {
+        d
+    }
+}
+
+fn same_side(d: &[f64; 3]) -> bool {
+    (d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0) || (d[0] < 0.0 && d[1] < 0.0 && d[2] < 0.0)
+}
+
+/// The interval a triangle covers on the planes' intersection line, projected
+/// onto coordinate `axis` (monotone along the line, so intervals compare).
+fn interval(t: &[DVec3; 3], d: &[f64; 3], axis: usize) -> (f64, f64) {
+    let p = t.map(|v| v[axis]);
+    let mut points = Vec::with_capacity(3);
+    for i in 0..3 {
+        let j = (i + 1) % 3;
+        if d[i] == 0.0 {
+            points.push(p[i]);
+        }
+        if (d[i] > 0.0 && d[j] < 0.0) || (d[i] < 0.0 && d[j] > 0.0) {
+            points.push(p[i] + (p[j] - p[i]) * d[i] / (d[i] - d[j]));
+        }
+    }
+    let lo = points.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = points.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    (lo, hi)
+}
+
+fn coplanar_intersect(t1: &[DVec3; 3], t2: &[DVec3; 3], n: DVec3) -> bool {
+    // Drop the normal's dominant axis and work in the remaining two.
+    let drop = n.abs().max_position();
+    let (u, v) = match drop {
+        0 => (1, 2),
+        1 => (0, 2),
+        _ => (0, 1),
+    };
+    let a: Vec<(f64, f64)> = t1.iter().map(|p| (p[u], p[v])).collect();
+    let b: Vec<(f64, f64)> = t2.iter().map(|p| (p[u], p[v])).collect();
+    for i in 0..3 {
+        for j in 0..3 {
+            if segments_intersect(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3]) {
+                return true;
+            }
+        }
+    }
+    point_in_triangle(a[0], &b) || point_in_triangle(b[0], &a)
+}
+
+fn orient(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> f64 {
+    (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)
+}
+
+fn segments_intersect(p1: (f64, f64), p2: (f64, f64), q1: (f64, f64), q2: (f64, f64)) -> bool {
+    let (d1, d2) = (orient(q1, q2, p1), orient(q1, q2, p2));
+    let (d3, d4) = (orient(p1, p2, q1), orient(p1, p2, q2));
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    let on = |a: (f64, f64), b: (f64, f64), c: (f64, f64), d: f64| {
+        d == 0.0
+            && c.0 >= a.0.min(b.0)
+            && c.0 <= a.0.max(b.0)
+            && c.1 >= a.1.min(b.1)
+            && c.1 <= a.1.max(b.1)
+    };
+    on(q1, q2, p1, d1) || on(q1, q2, p2, d2) || on(p1, p2, q1, d3) || on(p1, p2, q2, d4)
+}
+
+fn point_in_triangle(p: (f64, f64), t: &[(f64, f64)]) -> bool {
+    let (a, b, c) = (
+        orient(t[0], t[1], p),
+        orient(t[1], t[2], p),
+        orient(t[2], t[0], p),
+    );
+    (a >= 0.0 && b >= 0.0 && c >= 0.0) || (a <= 0.0 && b <= 0.0 && c <= 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn t(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [DVec3; 3] {
+        [DVec3::from(a), DVec3::from(b), DVec3::from(c)]
+    }
+
+    #[test]
+    fn crossing_touching_separated_and_coplanar_triangles() {
+        let base = t([0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]);
+        assert!(triangles_intersect(
+            &base,
+            &t([0.5, 0.5, -1.0], [0.5, 0.5, 1.0], [1.0, 0.2, 1.0])
+        ));
+        assert!(
+            triangles_intersect(&base, &t([0.5, 0.5, 0.0], [0.5, 0.5, 1.0], [1.0, 0.2, 1.0])),
+            "touching at a vertex"
+        );
+        assert!(!triangles_intersect(
+            &base,
+            &t([0.5, 0.5, 1e-9], [0.5, 0.5, 1.0], [1.0, 0.2, 1.0])
+        ));
+        assert!(
+            !triangles_intersect(
+                &base,
+                &t([3.0, 3.0, -1.0], [3.0, 3.0, 1.0], [4.0, 3.0, 1.0])
+            ),
+            "planes cross, triangles do not"
+        );
+        assert!(
+            triangles_intersect(&base, &t([1.0, 1.0, 0.0], [3.0, 1.0, 0.0], [1.0, 3.0, 0.0])),
+            "coplanar overlap"
+        );
+        assert!(
+            !triangles_intersect(&base, &t([3.0, 3.0, 0.0], [4.0, 3.0, 0.0], [3.0, 4.0, 0.0])),
+            "coplanar apart"
+        );
+    }
+}

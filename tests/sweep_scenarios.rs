@@ -1,0 +1,128 @@
+//! Every analytic sweep scenario against its truth.json: first contacts within
+//! 1e-4 rad (or 1e-5 of the asset's diagonal for prismatic joints), the right
+//! statuses, the expected diagnostics and none of the forbidden ones.
+
+use articheck::pipeline::{CheckOptions, check_file};
+use articheck::sweep::{CLASSIFY_SLACK, SweepOptions};
+use serde_json::Value;
+use std::path::Path;
+
+fn status_name(s: articheck::sweep::Status) -> String {
+    serde_json::to_value(s)
+        .unwrap()
+        .as_str()
+        .unwrap()
+        .to_string()
+}
+
+fn check_scenario(urdf: &Path) -> Vec<String> {
+    let truth: Value = serde_json::from_str(
+        &std::fs::read_to_string(urdf.parent().unwrap().join("truth.json")).unwrap(),
+    )
+    .unwrap();
+    let options = CheckOptions {
+        sweep: Some(SweepOptions::default()),
+        ..Default::default()
+    };
+    let report = check_file(urdf, &options);
+    let mut problems = Vec::new();
+    let name = urdf.file_stem().unwrap().to_string_lossy().into_owned();
+    let codes: Vec<&str> = report.diagnostics.iter().map(|d| d.code).collect();
+    for c in truth["expect_codes"].as_array().into_iter().flatten() {
+        if !codes.contains(&c.as_str().unwrap()) {
+            problems.push(format!("{name}: expected code {c}, got {codes:?}"));
+        }
+    }
+    for c in truth["forbid_codes"].as_array().into_iter().flatten() {
+        if codes.contains(&c.as_str().unwrap()) {
+            let d: Vec<_> = report
+                .diagnostics
+                .iter()
+                .filter(|d| d.code == c.as_str().unwrap())
+                .map(|d| d.message.clone())
+                .collect();
+            problems.push(format!("{name}: forbidden code {c}: {d:?}"));
+        }
+    }
+    let sweep = report.sweep.as_ref().expect("sweep ran");
+    let diagonal = truth["diagonal"].as_f64().unwrap();
+    for (joint, expect) in truth["joints"].as_object().unwrap() {
+        let Some(s) = sweep.sweeps.iter().find(|s| &s.joint == joint) else {
+            problems.push(format!("{name}: no sweep for {joint}"));
+            continue;
+        };
+        let bound = if s.kind == "prismatic" {
+            1e-5 * diagonal
+        } else {
+            1e-4
+        };
+        for (dir, got_status, got_contact) in [
+            ("upper", s.status.upper, &s.first_contact.upper),
+            ("lower", s.status.lower, &s.first_contact.lower),
+        ] {
+            let want = &expect["status"][dir];
+            let got = status_name(got_status);
+            let ok = match want {
+                Value::String(w) => *w == got,
+                Value::Array(ws) => ws.iter().any(|w| w.as_str() == Some(got.as_str())),
+                _ => true,
+            };
+            if !ok {
+                problems.push(format!(
+                    "{name}/{joint}/{dir}: status {got}, expected {want}"
+                ));
+            }
+            let q = got_contact.as_ref().map(|c| c.q);
+            match (&expect["first_contact"][dir], q) {
+                (Value::Null, None) | (Value::Null, Some(_))
+                    if expect.get("first_contact").is_none() => {}
+                (Value::Null, Some(q)) => problems.push(format!(
+                    "{name}/{joint}/{dir}: contact at {q}, expected none"
+                )),
+                (Value::Number(w), Some(q)) if (w.as_f64().unwrap() - q).abs() <= bound => {}
+                (Value::Number(w), q) => problems.push(format!(
+                    "{name}/{joint}/{dir}: contact {q:?}, expected {w} ± {bound:e}"
+                )),
+                (Value::String(t), Some(q)) if t == "tolerance" => {
+                    let within = CLASSIFY_SLACK * s.tolerance_q + 1e-4;
+                    if (q - s.reference).abs() > within {
+                        problems.push(format!(
+                            "{name}/{joint}/{dir}: contact {q}, expected within {within:e} of {}",
+                            s.reference
+                        ));
+                    }
+                }
+                (Value::String(t), None) if t == "tolerance" || t == "any" => {
+                    problems.push(format!("{name}/{joint}/{dir}: no contact, expected one"))
+                }
+                _ => {}
+            }
+            if let (Some(c), Some(links)) = (got_contact, expect["contact_links"].as_array())
+                && expect["first_contact"][dir].is_number()
+            {
+                let want: Vec<&str> = links.iter().map(|l| l.as_str().unwrap()).collect();
+                if c.links[0] != want[0] || c.links[1] != want[1] {
+                    problems.push(format!(
+                        "{name}/{joint}/{dir}: contact links {:?}, expected {want:?}",
+                        c.links
+                    ));
+                }
+            }
+        }
+    }
+    problems
+}
+
+#[test]
+fn every_analytic_scenario_matches_its_truth() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdfs = articheck::scenario::generate("defaults", dir.path(), 0).unwrap();
+    assert!(urdfs.len() >= 15, "{urdfs:?}");
+    let problems: Vec<String> = urdfs.iter().flat_map(|u| check_scenario(u)).collect();
+    assert!(
+        problems.is_empty(),
+        "{} problem(s):\n{}",
+        problems.len(),
+        problems.join("\n")
+    );
+}
