@@ -34,6 +34,9 @@ pub enum Command {
         /// A code (J004) or name (reference-outside-limits).
         code: Option<String>,
     },
+    /// Sweep a URDF and write a copy whose limits stop at the first contacts
+    /// (only the `lower`/`upper` values of the affected <limit> elements change).
+    Calibrate(CalibrateArgs),
     /// Write procedural scenario assets with a truth.json each.
     Gen {
         /// Scenario kind, or `all` (see --list).
@@ -82,6 +85,26 @@ pub struct CheckArgs {
     pub quiet: bool,
 }
 
+#[derive(clap::Args, Debug)]
+pub struct CalibrateArgs {
+    pub urdf: PathBuf,
+    /// Where to write the corrected URDF.
+    #[arg(short, long, required_unless_present = "in_place")]
+    pub output: Option<PathBuf>,
+    /// Overwrite the input file.
+    #[arg(long)]
+    pub in_place: bool,
+    /// Back-off from each contact, in joint units (rad or m)
+    /// [default: twice the joint's tolerance travel].
+    #[arg(long)]
+    pub margin: Option<f64>,
+    /// Penetration (asset units) below which contact counts as touching.
+    #[arg(long, value_name = "LEN")]
+    pub tolerance: Option<f64>,
+    #[arg(long = "package", value_parser = parse_package)]
+    pub packages: Vec<(String, PathBuf)>,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     Text,
@@ -107,6 +130,7 @@ pub fn run(cli: Cli) -> i32 {
     match cli.command {
         Command::Check(args) => check(args),
         Command::Explain { code } => explain(code.as_deref()),
+        Command::Calibrate(args) => calibrate(args),
         Command::Gen {
             kind,
             out,
@@ -197,6 +221,70 @@ fn emit(text: &str, output: Option<&PathBuf>) -> std::io::Result<()> {
             out.flush()
         }
     }
+}
+
+fn calibrate(args: CalibrateArgs) -> i32 {
+    use crate::sweep::calibrate;
+    let out = match (&args.output, args.in_place) {
+        (Some(o), false) => o.clone(),
+        (None, true) => args.urdf.clone(),
+        _ => {
+            eprintln!("articheck: give either -o OUT or --in-place");
+            return EXIT_USAGE;
+        }
+    };
+    let same_file =
+        |a: &std::path::Path, b: &std::path::Path| match (a.canonicalize(), b.canonicalize()) {
+            (Ok(x), Ok(y)) => x == y,
+            _ => false,
+        };
+    if !args.in_place && same_file(&args.urdf, &out) {
+        eprintln!(
+            "articheck: -o {} is the input file\n  hint: pass --in-place to overwrite it",
+            out.display()
+        );
+        return EXIT_USAGE;
+    }
+    let text = match std::fs::read_to_string(&args.urdf) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("articheck: {}: {e}", args.urdf.display());
+            return EXIT_USAGE;
+        }
+    };
+    let load = LoadOptions {
+        packages: PackageMap::from_env(args.packages.clone()),
+        ..Default::default()
+    };
+    let asset = crate::model::Asset::from_bytes(&args.urdf, text.as_bytes(), &load);
+    let options = crate::sweep::SweepOptions {
+        tolerance: args.tolerance,
+        ..Default::default()
+    };
+    let Some(report) = crate::sweep::sweep_asset(&asset, &options) else {
+        eprintln!(
+            "articheck: {}: nothing to sweep (no kinematic tree or no geometry)\n  hint: `articheck check` explains why",
+            args.urdf.display()
+        );
+        return EXIT_FAIL;
+    };
+    let edits = calibrate::plan(&report, args.margin);
+    let patched = match calibrate::patch(&text, &edits) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("articheck: {}: {e}", args.urdf.display());
+            return EXIT_FAIL;
+        }
+    };
+    if let Err(e) = crate::fsutil::write_atomic(&out, patched.as_bytes()) {
+        eprintln!("articheck: cannot write {}: {e}", out.display());
+        return EXIT_USAGE;
+    }
+    for e in &edits {
+        println!("{}", calibrate::describe(e));
+    }
+    println!("{} limit(s) changed; wrote {}", edits.len(), out.display());
+    EXIT_PASS
 }
 
 fn explain(code: Option<&str>) -> i32 {

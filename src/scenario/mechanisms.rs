@@ -387,7 +387,7 @@ pub fn handle_chain() -> (AssetSpec, Value) {
         .collect();
     let q = rotating_face_hits_corner(-b / 2.0, len, &corners);
     let joints = json!({
-        "lever_pivot": contact(json!(q), json!("any"), json!("limit-past-contact"), json!("free-past-limit"), ["lever", "door"]),
+        "lever_pivot": contact(json!(q), Value::Null, json!("limit-past-contact"), json!("free-past-limit"), ["lever", "door"]),
         "door_hinge": {"status": {"upper": ["ok", "free-past-limit"], "lower": ["ok"]}},
     });
     (

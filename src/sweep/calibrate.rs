@@ -1,1 +1,167 @@
 //! Writing corrected limits back into the URDF text.
+//!
+//! urdf-rs's writer drops comments, `<gazebo>` and `<transmission>`, adds
+//! zero-mass inertials and reorders elements, so it is not used: the new values
+//! are spliced into the original text, and every other byte stays as it was.
+
+use super::{Status, SweepReport};
+use serde::Serialize;
+
+/// One limit attribute to change.
+#[derive(Clone, Debug, Serialize)]
+pub struct LimitEdit {
+    pub joint: String,
+    /// `lower` or `upper`.
+    pub bound: &'static str,
+    pub old: f64,
+    pub new: f64,
+    /// Why: the status that called for it.
+    pub status: Status,
+}
+
+/// New limits: the free interval shrunk by `margin` (joint units; default twice
+/// each joint's tolerance travel) wherever the declared limit passes through
+/// geometry, and the reference itself where the joint is blocked there. Limits
+/// are only ever narrowed.
+pub fn plan(report: &SweepReport, margin: Option<f64>) -> Vec<LimitEdit> {
+    let mut edits = Vec::new();
+    for s in &report.sweeps {
+        let (Some(declared), Some(free)) = (s.declared, s.free) else {
+            continue;
+        };
+        if s.kind == "continuous" {
+            continue; // URDF ignores continuous joints' bounds
+        }
+        let m = margin.unwrap_or(2.0 * s.tolerance_q);
+        for (bound, status, old, free_end, dir) in [
+            ("upper", s.status.upper, declared[1], free[1], 1.0),
+            ("lower", s.status.lower, declared[0], free[0], -1.0),
+        ] {
+            let new = match status {
+                Status::LimitPastContact => {
+                    let backed = free_end - dir * m;
+                    // Never back off past the reference: that would flip the range.
+                    if (backed - s.reference) * dir < 0.0 {
+                        s.reference
+                    } else {
+                        backed
+                    }
+                }
+                Status::BlockedAtReference => s.reference,
+                _ => continue,
+            };
+            if (new - old) * dir < 0.0 {
+                edits.push(LimitEdit {
+                    joint: s.joint.clone(),
+                    bound,
+                    old,
+                    new,
+                    status,
+                });
+            }
+        }
+    }
+    edits
+}
+
+#[derive(Debug)]
+pub struct PatchError(pub String);
+
+impl std::fmt::Display for PatchError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// Applies `edits` to the URDF `text`, touching only the attribute values.
+pub fn patch(text: &str, edits: &[LimitEdit]) -> Result<String, PatchError> {
+    let doc = roxmltree::Document::parse(text)
+        .map_err(|e| PatchError(format!("cannot parse the URDF: {e}")))?;
+    let mut splices: Vec<(std::ops::Range<usize>, String)> = Vec::new();
+    for e in edits {
+        let joint = doc
+            .root_element()
+            .children()
+            .find(|n| n.has_tag_name("joint") && n.attribute("name") == Some(e.joint.as_str()))
+            .ok_or_else(|| PatchError(format!("joint `{}` not found", e.joint)))?;
+        let limit = joint
+            .children()
+            .find(|n| n.has_tag_name("limit"))
+            .ok_or_else(|| PatchError(format!("joint `{}` has no <limit>", e.joint)))?;
+        let value = format_value(e.new);
+        match limit.attributes().find(|a| a.name() == e.bound) {
+            Some(a) => splices.push((a.range_value(), value)),
+            None => {
+                // `<limit` is 6 bytes; insert the missing attribute right after it.
+                let at = limit.range().start + "<limit".len();
+                splices.push((at..at, format!(" {}=\"{value}\"", e.bound)));
+            }
+        }
+    }
+    splices.sort_by_key(|(r, _)| std::cmp::Reverse(r.start));
+    let mut out = text.to_string();
+    for (range, value) in splices {
+        out.replace_range(range, &value);
+    }
+    Ok(out)
+}
+
+/// Enough digits to round-trip nine decimals, without trailing zeros.
+fn format_value(v: f64) -> String {
+    let s = format!("{v:.9}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+/// The status line a person reads for one edit.
+pub fn describe(e: &LimitEdit) -> String {
+    format!(
+        "joint `{}`: {} {} -> {} ({})",
+        e.joint,
+        e.bound,
+        format_value(e.old),
+        format_value(e.new),
+        serde_json::to_value(e.status)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default()
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn patch_changes_only_the_values() {
+        let text = "<?xml version=\"1.0\"?>\n<!-- keep me -->\n<robot name=\"r\">\n  <joint name=\"j\" type=\"revolute\">\n    <limit upper=\"2.0\"  effort=\"1\" velocity=\"1\"/>\n  </joint>\n  <gazebo/>\n</robot>\n";
+        let edits = vec![
+            LimitEdit {
+                joint: "j".into(),
+                bound: "upper",
+                old: 2.0,
+                new: 1.25,
+                status: Status::LimitPastContact,
+            },
+            LimitEdit {
+                joint: "j".into(),
+                bound: "lower",
+                old: 0.0,
+                new: -0.5,
+                status: Status::LimitPastContact,
+            },
+        ];
+        let out = patch(text, &edits).unwrap();
+        assert_eq!(
+            out,
+            text.replace(
+                "<limit upper=\"2.0\"",
+                "<limit lower=\"-0.5\" upper=\"1.25\""
+            )
+        );
+    }
+}

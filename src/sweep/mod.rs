@@ -55,6 +55,9 @@ pub const DEFAULT_TOLERANCE: f64 = 5e-4;
 /// which at an eroded corner takes up to √3 tolerances of travel.
 pub const CLASSIFY_SLACK: f64 = 2.0;
 
+/// Least search past a declared limit, in tolerance travels.
+pub const PAST_LIMIT_TOLERANCES: f64 = 20.0;
+
 /// Bisection stops when the bracket is narrower than this (rad, or asset units).
 pub const RESOLUTION: f64 = 1e-9;
 
@@ -442,7 +445,7 @@ impl JointContext<'_> {
         };
         out.tolerance_q = self.tol_w as f64 * per_unit;
         let r = self.reference[ji];
-        let (limits, ends) = self.search_ranges(j, r, &moving);
+        let (limits, ends) = self.search_ranges(j, r, out.tolerance_q);
         out.searched = Some([ends.0, ends.1]);
         let mut free = [ends.0, ends.1];
         let mut contacts: [Option<Contact>; 2] = [None, None];
@@ -594,40 +597,25 @@ impl JointContext<'_> {
         r
     }
 
-    /// Declared limits and how far to search in each direction: one full turn for
-    /// rotations, and for prismatic joints the declared range plus the moving
-    /// part's length past each limit.
-    fn search_ranges(&self, j: &KinJoint, r: f64, moving: &[usize]) -> ((f64, f64), (f64, f64)) {
+    /// Declared limits and how far to search in each direction: a quarter of the
+    /// range past each limit (at least [`PAST_LIMIT_TOLERANCES`] tolerance
+    /// travels), enough to tell `free-past-limit` from a limit set at the stop;
+    /// continuous joints one full turn each way.
+    fn search_ranges(&self, j: &KinJoint, r: f64, tolerance_q: f64) -> ((f64, f64), (f64, f64)) {
         let turn = std::f64::consts::TAU;
         match (&j.kind, j.limits) {
             (JointType::Continuous, _) => ((r - turn, r + turn), (r - turn, r + turn)),
-            (JointType::Revolute, Some((lo, hi))) => {
-                ((lo, hi), ((r - turn).min(lo), (r + turn).max(hi)))
-            }
-            (_, Some((lo, hi))) => {
-                let extra = (hi - lo) + self.extent(moving);
-                ((lo, hi), (lo - extra, hi + extra))
+            (kind, Some((lo, hi))) => {
+                let extra = (0.25 * (hi - lo)).max(PAST_LIMIT_TOLERANCES * tolerance_q);
+                let (mut a, mut b) = (lo - extra, hi + extra);
+                if kind.is_rotational() {
+                    a = a.max(r - turn);
+                    b = b.min(r + turn);
+                }
+                ((lo, hi), (a.min(lo), b.max(hi)))
             }
             (_, None) => ((r, r), (r, r)),
         }
-    }
-
-    fn extent(&self, moving: &[usize]) -> f64 {
-        let mut d: f64 = 0.0;
-        for &m in moving {
-            if let Some(s) = &self.world.shapes[m] {
-                let lo = s
-                    .vertices
-                    .iter()
-                    .fold(glam::Vec3::splat(f32::INFINITY), |a, v| a.min(*v));
-                let hi = s
-                    .vertices
-                    .iter()
-                    .fold(glam::Vec3::splat(f32::NEG_INFINITY), |a, v| a.max(*v));
-                d = d.max((hi - lo).length() as f64);
-            }
-        }
-        d / self.world.scale
     }
 
     /// The first colliding value between `from` (collision-free) and `to`, to
