@@ -280,7 +280,8 @@ fn find_rest_contacts(
 ) -> Vec<RestContact> {
     let candidates = world.candidates();
     let touching: HashSet<(usize, usize)> = candidates
-        .into_iter()
+        .iter()
+        .copied()
         .filter(|((a, va), (b, vb))| *va == Variant::Plain && *vb == Variant::Plain && a < b)
         .map(|((a, _), (b, _))| (a, b))
         .filter(|&(a, b)| world.intersects(a, Variant::Plain, b, Variant::Plain))
@@ -305,7 +306,8 @@ fn find_rest_contacts(
             if rigid[a] == rigid[b] {
                 continue;
             }
-            let contained = world.contains(a, b);
+            let overlapping = candidates.contains(&((a, Variant::Plain), (b, Variant::Plain)));
+            let contained = overlapping && world.contains(a, b);
             if !touching.contains(&key(a, b)) && !contained {
                 continue;
             }

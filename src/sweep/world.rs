@@ -308,10 +308,14 @@ impl World {
                 return false;
             };
             let n = si.vertices.len();
+            let bounds = so.shape.compute_aabb(&po);
             so.closed
                 && n > 0
                 && [0, n / 2, n - 1].iter().all(|&k| {
                     let p = pi * si.vertices[k];
+                    if !bounds.contains_local_point(p) {
+                        return false;
+                    }
                     let proj = so.shape.project_point(&po, p, false);
                     proj.is_inside && (proj.point - p).length() > margin
                 })
