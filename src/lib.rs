@@ -3,4 +3,5 @@
 //! Data flows one way: [`model`] loads a URDF and its meshes into an [`model::Asset`],
 //! [`checks`] diagnose it, [`report`] renders the findings for people and machines.
 
+pub mod compare;
 pub mod mesh;

@@ -1,0 +1,373 @@
+//! Exact nearest-neighbour distances from every point of one set to another.
+//!
+//! "Exact" is literal: for every query the returned distance is the minimum over all targets of
+//! [`point_distance`], the same f64 formula [`brute_force_distances`] uses, so the two agree
+//! bit for bit (tests check it, including duplicates and collinear clouds). No approximate
+//! search is used anywhere.
+//!
+//! Speed comes from three things rather than from a clever tree:
+//! * a plain median-split kd-tree over the targets with 16-point leaves; the node shape is
+//!   implied by the split position, so only one split value per node is stored;
+//! * queries are visited in Morton (Z-curve) order, so consecutive queries are neighbours,
+//!   touch the same leaves (warm cache) and
+//! * each query starts with the exact distance to its predecessor's nearest target as the
+//!   search bound, which usually prunes everything except one or two leaves;
+//! * Morton-ordered chunks are spread over rayon's threads.
+//!
+//! Exactness of the pruning: a subtree is skipped only when the f64 squared distance from the
+//! query to its splitting plane is already ≥ the best f64 squared distance found. Every point
+//! behind the plane has a per-axis difference at least as large, and f64 rounding is monotone,
+//! so its computed squared distance cannot be smaller than the bound: nothing strictly closer
+//! is ever skipped (ties keep the first one found, which has the same distance).
+
+use glam::Vec3;
+use rayon::prelude::*;
+use std::fmt;
+
+/// Leaves hold at most this many points.
+const LEAF: usize = 16;
+/// Queries per rayon task: large enough that the warm-start chain stays long.
+const CHUNK: usize = 2048;
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum NearestError {
+    /// The target set is empty, so "nearest" has no answer.
+    EmptyTargets,
+    /// A query or target point (index given) has a NaN or infinite coordinate.
+    NonFinite { target: bool, index: usize },
+}
+
+impl fmt::Display for NearestError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            NearestError::EmptyTargets => write!(f, "nearest-neighbour search against an empty point set"),
+            NearestError::NonFinite { target, index } => write!(
+                f,
+                "{} point {index} has a non-finite coordinate",
+                if *target { "target" } else { "query" }
+            ),
+        }
+    }
+}
+
+impl std::error::Error for NearestError {}
+
+/// Euclidean distance computed in f64 from f32 coordinates: the one formula every function in
+/// this module uses.
+#[inline]
+pub fn point_distance(a: Vec3, b: Vec3) -> f64 {
+    squared_distance(widen(a), widen(b)).sqrt()
+}
+
+#[inline]
+fn widen(v: Vec3) -> [f64; 3] {
+    [v.x as f64, v.y as f64, v.z as f64]
+}
+
+#[inline]
+fn squared_distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let (dx, dy, dz) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+    dx * dx + dy * dy + dz * dz
+}
+
+/// The O(|queries|·|targets|) reference: for each query, the minimum [`point_distance`].
+pub fn brute_force_distances(queries: &[Vec3], targets: &[Vec3]) -> Result<Vec<f64>, NearestError> {
+    check(queries, targets)?;
+    Ok(queries
+        .iter()
+        .map(|&q| {
+            let q = widen(q);
+            targets
+                .iter()
+                .map(|&t| squared_distance(q, widen(t)))
+                .fold(f64::INFINITY, f64::min)
+                .sqrt()
+        })
+        .collect())
+}
+
+/// For every query, the distance to the nearest target (exact; see the module docs).
+pub fn nearest_distances(queries: &[Vec3], targets: &[Vec3]) -> Result<Vec<f64>, NearestError> {
+    Ok(NearestIndex::new(targets)?.distances(queries)?)
+}
+
+fn check(queries: &[Vec3], targets: &[Vec3]) -> Result<(), NearestError> {
+    if targets.is_empty() {
+        return Err(NearestError::EmptyTargets);
+    }
+    first_non_finite(targets, true)?;
+    first_non_finite(queries, false)
+}
+
+fn first_non_finite(points: &[Vec3], target: bool) -> Result<(), NearestError> {
+    match points.iter().position(|p| !p.is_finite()) {
+        Some(index) => Err(NearestError::NonFinite { target, index }),
+        None => Ok(()),
+    }
+}
+
+/// A kd-tree over a fixed target set, built once and queried many times.
+#[derive(Clone, Debug)]
+pub struct NearestIndex {
+    /// Target points in tree order, widened once so leaf scans do no conversion.
+    points: Vec<[f64; 3]>,
+    /// `original[i]` is the caller's index of `points[i]`.
+    original: Vec<u32>,
+    /// Per inner node in heap order (children of `n` are `2n+1`, `2n+2`): split axis and value.
+    splits: Vec<(u8, f64)>,
+}
+
+impl NearestIndex {
+    pub fn new(targets: &[Vec3]) -> Result<NearestIndex, NearestError> {
+        check(&[], targets)?;
+        let mut items: Vec<([f64; 3], u32)> =
+            targets.iter().enumerate().map(|(i, &p)| (widen(p), i as u32)).collect();
+        let mut splits = vec![(0u8, 0.0f64); heap_size(items.len())];
+        for (node, axis, value) in build(&mut items, 0) {
+            splits[node] = (axis, value);
+        }
+        let (points, original) = items.into_iter().unzip();
+        Ok(NearestIndex {
+            points,
+            original,
+            splits,
+        })
+    }
+
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// For every query, the distance to its nearest target.
+    pub fn distances(&self, queries: &[Vec3]) -> Result<Vec<f64>, NearestError> {
+        Ok(self.nearest_all(queries)?.into_iter().map(|(_, d)| d).collect())
+    }
+
+    /// For every query, (caller's index of the nearest target, distance). With several targets
+    /// at the same distance, which one is returned is unspecified.
+    pub fn nearest_all(&self, queries: &[Vec3]) -> Result<Vec<(u32, f64)>, NearestError> {
+        first_non_finite(queries, false)?;
+        let order = morton_order(queries);
+        let sorted: Vec<(u32, f64)> = order
+            .par_chunks(CHUNK)
+            .flat_map_iter(|chunk| {
+                let mut hint = 0usize;
+                chunk.iter().map(move |&qi| {
+                    let (slot, d2) = self.search(widen(queries[qi as usize]), hint);
+                    hint = slot;
+                    (self.original[slot], d2.sqrt())
+                })
+            })
+            .collect();
+        let mut out = vec![(0u32, 0.0f64); queries.len()];
+        for (&qi, r) in order.iter().zip(sorted) {
+            out[qi as usize] = r;
+        }
+        Ok(out)
+    }
+
+    /// Nearest target to one point: (caller's index, distance).
+    pub fn nearest(&self, query: Vec3) -> (u32, f64) {
+        let (slot, d2) = self.search(widen(query), 0);
+        (self.original[slot], d2.sqrt())
+    }
+
+    /// Tree slot and squared distance of the nearest target, starting from the bound given by
+    /// target slot `hint`.
+    fn search(&self, q: [f64; 3], hint: usize) -> (usize, f64) {
+        let mut best = (hint, squared_distance(q, self.points[hint]));
+        self.descend(0, 0, self.points.len(), q, &mut best);
+        best
+    }
+
+    fn descend(&self, node: usize, lo: usize, hi: usize, q: [f64; 3], best: &mut (usize, f64)) {
+        if hi - lo <= LEAF {
+            for (i, p) in self.points[lo..hi].iter().enumerate() {
+                let d2 = squared_distance(q, *p);
+                if d2 < best.1 {
+                    *best = (lo + i, d2);
+                }
+            }
+            return;
+        }
+        let mid = lo + (hi - lo) / 2;
+        let (axis, value) = self.splits[node];
+        let diff = q[axis as usize] - value;
+        let left = (2 * node + 1, lo, mid);
+        let right = (2 * node + 2, mid, hi);
+        let (near, far) = if diff < 0.0 { (left, right) } else { (right, left) };
+        self.descend(near.0, near.1, near.2, q, best);
+        if diff * diff < best.1 {
+            self.descend(far.0, far.1, far.2, q, best);
+        }
+    }
+}
+
+/// Number of heap slots needed for the inner nodes of a tree over `n` points.
+fn heap_size(n: usize) -> usize {
+    fn deepest(node: usize, len: usize) -> usize {
+        if len <= LEAF {
+            return 0;
+        }
+        let half = len / 2;
+        (node + 1).max(deepest(2 * node + 1, half)).max(deepest(2 * node + 2, len - half))
+    }
+    deepest(0, n)
+}
+
+/// Median-splits `items` in place along its widest axis, recursively; returns the split of
+/// every inner node as (heap index, axis, value). Left of a split: coordinate ≤ value; right:
+/// ≥ value. Large halves are built in parallel.
+fn build(items: &mut [([f64; 3], u32)], node: usize) -> Vec<(usize, u8, f64)> {
+    if items.len() <= LEAF {
+        return Vec::new();
+    }
+    let axis = widest_axis(items);
+    let mid = items.len() / 2;
+    items.select_nth_unstable_by(mid, |a, b| a.0[axis].total_cmp(&b.0[axis]));
+    let value = items[mid].0[axis];
+    let (left, right) = items.split_at_mut(mid);
+    let (mut l, r) = if left.len() > 8192 {
+        rayon::join(|| build(left, 2 * node + 1), || build(right, 2 * node + 2))
+    } else {
+        (build(left, 2 * node + 1), build(right, 2 * node + 2))
+    };
+    l.extend(r);
+    l.push((node, axis as u8, value));
+    l
+}
+
+fn widest_axis(items: &[([f64; 3], u32)]) -> usize {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for (p, _) in items {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let ext = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
+    if ext[0] >= ext[1] && ext[0] >= ext[2] {
+        0
+    } else if ext[1] >= ext[2] {
+        1
+    } else {
+        2
+    }
+}
+
+/// Query indices sorted along a Z-order curve (10 bits per axis over the queries' bounds), so
+/// that consecutive queries are spatial neighbours.
+fn morton_order(queries: &[Vec3]) -> Vec<u32> {
+    let lo = queries.iter().fold(Vec3::splat(f32::INFINITY), |a, &p| a.min(p));
+    let hi = queries.iter().fold(Vec3::splat(f32::NEG_INFINITY), |a, &p| a.max(p));
+    let scale = (hi - lo).max_element();
+    let scale = if scale > 0.0 { 1023.0 / scale } else { 0.0 };
+    let mut keyed: Vec<u64> = queries
+        .par_iter()
+        .enumerate()
+        .map(|(i, &p)| {
+            let c = ((p - lo) * scale).min(Vec3::splat(1023.0)).as_uvec3();
+            let code = spread_bits(c.x) | (spread_bits(c.y) << 1) | (spread_bits(c.z) << 2);
+            ((code as u64) << 32) | i as u64
+        })
+        .collect();
+    keyed.par_sort_unstable();
+    keyed.into_iter().map(|k| k as u32).collect()
+}
+
+/// Inserts two zero bits between each of the low 10 bits of `x`.
+fn spread_bits(x: u32) -> u32 {
+    let mut x = x & 0x3FF;
+    x = (x | (x << 16)) & 0x0300_00FF;
+    x = (x | (x << 8)) & 0x0300_F00F;
+    x = (x | (x << 4)) & 0x030C_30C3;
+    (x | (x << 2)) & 0x0924_9249
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compare::sampling::splitmix64_at;
+
+    /// Deterministic points in [-1, 1)³ from the SplitMix64 stream.
+    fn cloud(n: usize, seed: u64) -> Vec<Vec3> {
+        let u = |k: u64| (splitmix64_at(seed, k) >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0;
+        (0..n as u64).map(|i| Vec3::new(u(3 * i), u(3 * i + 1), u(3 * i + 2))).collect()
+    }
+
+    fn assert_bitwise_equal(q: &[Vec3], t: &[Vec3]) {
+        let fast = nearest_distances(q, t).unwrap();
+        let slow = brute_force_distances(q, t).unwrap();
+        for (i, (a, b)) in fast.iter().zip(&slow).enumerate() {
+            assert_eq!(a.to_bits(), b.to_bits(), "query {i}: {a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn spread_bits_interleaves() {
+        assert_eq!(spread_bits(0b1), 0b1);
+        assert_eq!(spread_bits(0b11), 0b1001);
+        assert_eq!(spread_bits(0x3FF), 0x0924_9249);
+    }
+
+    #[test]
+    fn matches_brute_force_on_random_clouds() {
+        for (nq, nt, seed) in [(1, 1, 1), (50, 3, 2), (500, 17, 3), (3000, 2000, 4), (100, 5000, 5)] {
+            assert_bitwise_equal(&cloud(nq, seed), &cloud(nt, seed + 100));
+        }
+    }
+
+    #[test]
+    fn matches_brute_force_with_duplicates_and_collinear_points() {
+        // Many copies of few points: every split value repeats.
+        let dup: Vec<Vec3> = cloud(7, 9).into_iter().cycle().take(900).collect();
+        assert_bitwise_equal(&cloud(400, 10), &dup);
+        assert_bitwise_equal(&dup, &dup);
+        // All targets on one line, queries around it and on it.
+        let line: Vec<Vec3> = (0..1000).map(|i| Vec3::new(i as f32 * 0.001, 2.0 * i as f32 * 0.001, 0.0)).collect();
+        assert_bitwise_equal(&cloud(500, 11), &line);
+        assert_bitwise_equal(&line, &line);
+        // A single point repeated: zero extent on every axis.
+        let same = vec![Vec3::new(0.25, -0.5, 3.0); 300];
+        assert_bitwise_equal(&cloud(200, 12), &same);
+        assert_bitwise_equal(&same, &cloud(200, 12));
+    }
+
+    #[test]
+    fn identical_sets_are_all_zero() {
+        let p = cloud(5000, 13);
+        assert!(nearest_distances(&p, &p).unwrap().iter().all(|&d| d == 0.0));
+    }
+
+    #[test]
+    fn reports_the_index_of_the_nearest_target() {
+        let t = cloud(3000, 14);
+        let index = NearestIndex::new(&t).unwrap();
+        for (q, (i, d)) in cloud(300, 15).iter().zip(index.nearest_all(&cloud(300, 15)).unwrap()) {
+            assert_eq!(point_distance(*q, t[i as usize]), d);
+            assert_eq!(index.nearest(*q).1, d);
+        }
+    }
+
+    #[test]
+    fn rejects_empty_targets_and_non_finite_points() {
+        let p = cloud(10, 16);
+        assert_eq!(nearest_distances(&p, &[]), Err(NearestError::EmptyTargets));
+        assert_eq!(nearest_distances(&[], &p), Ok(vec![]));
+        let mut bad = p.clone();
+        bad[3].y = f32::NAN;
+        assert_eq!(
+            nearest_distances(&p, &bad),
+            Err(NearestError::NonFinite { target: true, index: 3 })
+        );
+        assert_eq!(
+            nearest_distances(&bad, &p),
+            Err(NearestError::NonFinite { target: false, index: 3 })
+        );
+    }
+}
