@@ -46,7 +46,11 @@ pub struct PointMetrics {
 
 /// Metrics from `pred_to_gt` (per predicted point, distance to the GT set) and `gt_to_pred`.
 /// `None` if either side has no points, since a mean over nothing is not a distance.
-pub fn point_metrics(pred_to_gt: &[f64], gt_to_pred: &[f64], threshold: f64) -> Option<PointMetrics> {
+pub fn point_metrics(
+    pred_to_gt: &[f64],
+    gt_to_pred: &[f64],
+    threshold: f64,
+) -> Option<PointMetrics> {
     let pred = Directional::of(pred_to_gt, threshold)?;
     let gt = Directional::of(gt_to_pred, threshold)?;
     let (precision, recall) = (pred.within, gt.within);
@@ -93,13 +97,20 @@ impl Directional {
 }
 
 /// Both directional nearest-neighbour searches (exact), then [`point_metrics`].
-pub fn compare_point_sets(pred: &[Vec3], gt: &[Vec3], threshold: f64) -> Result<PointMetrics, NearestError> {
+pub fn compare_point_sets(
+    pred: &[Vec3],
+    gt: &[Vec3],
+    threshold: f64,
+) -> Result<PointMetrics, NearestError> {
     let (pred_to_gt, gt_to_pred) = directional_distances(pred, gt)?;
     point_metrics(&pred_to_gt, &gt_to_pred, threshold).ok_or(NearestError::EmptyTargets)
 }
 
 /// (pred→GT, GT→pred) distances; the two trees are built and queried in parallel.
-pub fn directional_distances(pred: &[Vec3], gt: &[Vec3]) -> Result<(Vec<f64>, Vec<f64>), NearestError> {
+pub fn directional_distances(
+    pred: &[Vec3],
+    gt: &[Vec3],
+) -> Result<(Vec<f64>, Vec<f64>), NearestError> {
     let (pred_to_gt, gt_to_pred) = rayon::join(
         || NearestIndex::new(gt)?.distances(pred),
         || NearestIndex::new(pred)?.distances(gt),
@@ -137,13 +148,19 @@ mod tests {
     fn identical_surfaces_score_zero_and_one_exactly() {
         let m = shapes::uv_sphere(1.0, 32, 64);
         let r = compare_surfaces(&m, &m, 20_000, 5, 0.05).unwrap();
-        assert_eq!((r.accuracy, r.completeness, r.cd, r.cd_squared_sum), (0.0, 0.0, 0.0, 0.0));
+        assert_eq!(
+            (r.accuracy, r.completeness, r.cd, r.cd_squared_sum),
+            (0.0, 0.0, 0.0, 0.0)
+        );
         assert_eq!((r.precision, r.recall, r.fscore), (1.0, 1.0, 1.0));
         assert_eq!(r.points, [20_000, 20_000]);
         // Reordered faces are the same surface.
         let mut shuffled = m.clone();
         shuffled.triangles.rotate_left(17);
-        assert_eq!(compare_surfaces(&shuffled, &m, 20_000, 5, 0.05).unwrap().cd, 0.0);
+        assert_eq!(
+            compare_surfaces(&shuffled, &m, 20_000, 5, 0.05).unwrap().cd,
+            0.0
+        );
     }
 
     #[test]
@@ -170,8 +187,17 @@ mod tests {
         assert_eq!(
             keys,
             [
-                "accuracy", "accuracy_squared", "cd", "cd_squared_sum", "completeness",
-                "completeness_squared", "fscore", "points", "precision", "recall", "threshold"
+                "accuracy",
+                "accuracy_squared",
+                "cd",
+                "cd_squared_sum",
+                "completeness",
+                "completeness_squared",
+                "fscore",
+                "points",
+                "precision",
+                "recall",
+                "threshold"
             ]
         );
     }
@@ -220,9 +246,15 @@ mod tests {
         let continuum = (d + 2.0 * d * d + (1.0 - (1.0 - 2.0 * d).powi(3)) / 6.0) / 6.0;
         let sigma = d / (n as f64).sqrt();
         let upper = continuum + 0.5 * (6.0 / n as f64).sqrt() + 5.0 * sigma;
-        eprintln!("cube d={d}: accuracy {} completeness {} continuum {continuum}", r.accuracy, r.completeness);
+        eprintln!(
+            "cube d={d}: accuracy {} completeness {} continuum {continuum}",
+            r.accuracy, r.completeness
+        );
         for m in [r.accuracy, r.completeness] {
-            assert!(m >= continuum - 5.0 * sigma && m <= upper, "{m} not in [{continuum}, {upper}]");
+            assert!(
+                m >= continuum - 5.0 * sigma && m <= upper,
+                "{m} not in [{continuum}, {upper}]"
+            );
         }
     }
 }

@@ -19,7 +19,10 @@ pub struct Assignment {
 pub fn assign(cost: &[Vec<f64>]) -> Option<Assignment> {
     let rows = cost.len();
     let cols = cost.first().map_or(0, Vec::len);
-    if cost.iter().any(|r| r.len() != cols || r.iter().any(|c| !c.is_finite())) {
+    if cost
+        .iter()
+        .any(|r| r.len() != cols || r.iter().any(|c| !c.is_finite()))
+    {
         return None;
     }
     // The algorithm needs rows ≤ cols; solve the transpose otherwise.
@@ -115,7 +118,11 @@ mod tests {
     fn brute_force(cost: &[Vec<f64>]) -> f64 {
         let (rows, cols) = (cost.len(), cost[0].len());
         fn go(cost: &[Vec<f64>], i: usize, used: &mut Vec<bool>, transposed: bool) -> f64 {
-            let (n, m) = if transposed { (cost[0].len(), cost.len()) } else { (cost.len(), cost[0].len()) };
+            let (n, m) = if transposed {
+                (cost[0].len(), cost.len())
+            } else {
+                (cost.len(), cost[0].len())
+            };
             if i == n {
                 return 0.0;
             }
@@ -147,19 +154,37 @@ mod tests {
                                     k += 1;
                                     // Integer costs in a small range create many ties.
                                     let x = splitmix64_at(99, k);
-                                    if trial % 2 == 0 { (x % 7) as f64 } else { (x >> 11) as f64 / (1u64 << 53) as f64 * 10.0 - 3.0 }
+                                    if trial % 2 == 0 {
+                                        (x % 7) as f64
+                                    } else {
+                                        (x >> 11) as f64 / (1u64 << 53) as f64 * 10.0 - 3.0
+                                    }
                                 })
                                 .collect()
                         })
                         .collect();
                     let a = assign(&cost).unwrap();
                     let expected = brute_force(&cost);
-                    assert!((a.total_cost - expected).abs() < 1e-9, "{rows}x{cols}: {} vs {expected}", a.total_cost);
+                    assert!(
+                        (a.total_cost - expected).abs() < 1e-9,
+                        "{rows}x{cols}: {} vs {expected}",
+                        a.total_cost
+                    );
                     assert_eq!(a.pairs.len(), rows.min(cols));
                     assert_eq!(a.unmatched_rows.len(), rows - a.pairs.len());
                     assert_eq!(a.unmatched_cols.len(), cols - a.pairs.len());
-                    let mut seen_r: Vec<usize> = a.pairs.iter().map(|p| p.0).chain(a.unmatched_rows.iter().copied()).collect();
-                    let mut seen_c: Vec<usize> = a.pairs.iter().map(|p| p.1).chain(a.unmatched_cols.iter().copied()).collect();
+                    let mut seen_r: Vec<usize> = a
+                        .pairs
+                        .iter()
+                        .map(|p| p.0)
+                        .chain(a.unmatched_rows.iter().copied())
+                        .collect();
+                    let mut seen_c: Vec<usize> = a
+                        .pairs
+                        .iter()
+                        .map(|p| p.1)
+                        .chain(a.unmatched_cols.iter().copied())
+                        .collect();
                     seen_r.sort_unstable();
                     seen_c.sort_unstable();
                     assert_eq!(seen_r, (0..rows).collect::<Vec<_>>());
@@ -171,11 +196,19 @@ mod tests {
 
     #[test]
     fn small_known_cases() {
-        let a = assign(&[vec![4.0, 1.0, 3.0], vec![2.0, 0.0, 5.0], vec![3.0, 2.0, 2.0]]).unwrap();
+        let a = assign(&[
+            vec![4.0, 1.0, 3.0],
+            vec![2.0, 0.0, 5.0],
+            vec![3.0, 2.0, 2.0],
+        ])
+        .unwrap();
         assert_eq!(a.pairs, vec![(0, 1), (1, 0), (2, 2)]);
         assert_eq!(a.total_cost, 5.0);
         let tall = assign(&[vec![1.0], vec![0.5], vec![2.0]]).unwrap();
-        assert_eq!((tall.pairs, tall.unmatched_rows), (vec![(1, 0)], vec![0, 2]));
+        assert_eq!(
+            (tall.pairs, tall.unmatched_rows),
+            (vec![(1, 0)], vec![0, 2])
+        );
         let empty = assign(&[]).unwrap();
         assert!(empty.pairs.is_empty() && empty.total_cost == 0.0);
         assert!(assign(&[vec![1.0, f64::NAN]]).is_none());

@@ -191,8 +191,14 @@ mod tests {
     #[test]
     fn zero_or_non_finite_axis_has_no_error() {
         assert_eq!(axis_error_rad(DVec3::ZERO, DVec3::Z), None);
-        assert_eq!(axis_error_rad(DVec3::Z, DVec3::new(f64::NAN, 0.0, 1.0)), None);
-        assert_eq!(line_distance(DVec3::ZERO, DVec3::ZERO, DVec3::X, DVec3::Z), None);
+        assert_eq!(
+            axis_error_rad(DVec3::Z, DVec3::new(f64::NAN, 0.0, 1.0)),
+            None
+        );
+        assert_eq!(
+            line_distance(DVec3::ZERO, DVec3::ZERO, DVec3::X, DVec3::Z),
+            None
+        );
     }
 
     #[test]
@@ -215,14 +221,32 @@ mod tests {
     fn skew_lines_known_distance() {
         // x-axis line and a line along y through (0, 0, h): distance h.
         let h = 0.25;
-        assert!((line_distance(DVec3::ZERO, DVec3::X, DVec3::new(7.0, -3.0, h), DVec3::Y).unwrap() - h).abs() < 1e-15);
+        assert!(
+            (line_distance(DVec3::ZERO, DVec3::X, DVec3::new(7.0, -3.0, h), DVec3::Y).unwrap() - h)
+                .abs()
+                < 1e-15
+        );
         // Intersecting, non-parallel lines: 0.
         let p = DVec3::new(0.3, 0.4, 0.5);
-        assert!(line_distance(p, DVec3::new(1.0, 1.0, 0.0), p + DVec3::new(0.0, 0.0, 2.0) * 0.0, DVec3::Z).unwrap() < 1e-15);
+        assert!(
+            line_distance(
+                p,
+                DVec3::new(1.0, 1.0, 0.0),
+                p + DVec3::new(0.0, 0.0, 2.0) * 0.0,
+                DVec3::Z
+            )
+            .unwrap()
+                < 1e-15
+        );
         // A 45° skew pair: z-axis vs a line through (d, 0, 0) along (0, 1, 1): common
         // perpendicular along x, distance d.
         let d = 1.5;
-        let r = line_distance(DVec3::ZERO, DVec3::Z, DVec3::new(d, 4.0, 4.0), DVec3::new(0.0, 1.0, 1.0));
+        let r = line_distance(
+            DVec3::ZERO,
+            DVec3::Z,
+            DVec3::new(d, 4.0, 4.0),
+            DVec3::new(0.0, 1.0, 1.0),
+        );
         assert!((r.unwrap() - d).abs() < 1e-14);
     }
 

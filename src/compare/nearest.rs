@@ -40,7 +40,9 @@ pub enum NearestError {
 impl fmt::Display for NearestError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            NearestError::EmptyTargets => write!(f, "nearest-neighbour search against an empty point set"),
+            NearestError::EmptyTargets => {
+                write!(f, "nearest-neighbour search against an empty point set")
+            }
             NearestError::NonFinite { target, index } => write!(
                 f,
                 "{} point {index} has a non-finite coordinate",
@@ -88,7 +90,7 @@ pub fn brute_force_distances(queries: &[Vec3], targets: &[Vec3]) -> Result<Vec<f
 
 /// For every query, the distance to the nearest target (exact; see the module docs).
 pub fn nearest_distances(queries: &[Vec3], targets: &[Vec3]) -> Result<Vec<f64>, NearestError> {
-    Ok(NearestIndex::new(targets)?.distances(queries)?)
+    NearestIndex::new(targets)?.distances(queries)
 }
 
 fn check(queries: &[Vec3], targets: &[Vec3]) -> Result<(), NearestError> {
@@ -120,8 +122,11 @@ pub struct NearestIndex {
 impl NearestIndex {
     pub fn new(targets: &[Vec3]) -> Result<NearestIndex, NearestError> {
         check(&[], targets)?;
-        let mut items: Vec<([f64; 3], u32)> =
-            targets.iter().enumerate().map(|(i, &p)| (widen(p), i as u32)).collect();
+        let mut items: Vec<([f64; 3], u32)> = targets
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| (widen(p), i as u32))
+            .collect();
         let mut splits = vec![(0u8, 0.0f64); heap_size(items.len())];
         for (node, axis, value) in build(&mut items, 0) {
             splits[node] = (axis, value);
@@ -144,7 +149,11 @@ impl NearestIndex {
 
     /// For every query, the distance to its nearest target.
     pub fn distances(&self, queries: &[Vec3]) -> Result<Vec<f64>, NearestError> {
-        Ok(self.nearest_all(queries)?.into_iter().map(|(_, d)| d).collect())
+        Ok(self
+            .nearest_all(queries)?
+            .into_iter()
+            .map(|(_, d)| d)
+            .collect())
     }
 
     /// For every query, (caller's index of the nearest target, distance). With several targets
@@ -199,7 +208,11 @@ impl NearestIndex {
         let diff = q[axis as usize] - value;
         let left = (2 * node + 1, lo, mid);
         let right = (2 * node + 2, mid, hi);
-        let (near, far) = if diff < 0.0 { (left, right) } else { (right, left) };
+        let (near, far) = if diff < 0.0 {
+            (left, right)
+        } else {
+            (right, left)
+        };
         self.descend(near.0, near.1, near.2, q, best);
         if diff * diff < best.1 {
             self.descend(far.0, far.1, far.2, q, best);
@@ -214,7 +227,9 @@ fn heap_size(n: usize) -> usize {
             return 0;
         }
         let half = len / 2;
-        (node + 1).max(deepest(2 * node + 1, half)).max(deepest(2 * node + 2, len - half))
+        (node + 1)
+            .max(deepest(2 * node + 1, half))
+            .max(deepest(2 * node + 2, len - half))
     }
     deepest(0, n)
 }
@@ -263,8 +278,12 @@ fn widest_axis(items: &[([f64; 3], u32)]) -> usize {
 /// Query indices sorted along a Z-order curve (10 bits per axis over the queries' bounds), so
 /// that consecutive queries are spatial neighbours.
 fn morton_order(queries: &[Vec3]) -> Vec<u32> {
-    let lo = queries.iter().fold(Vec3::splat(f32::INFINITY), |a, &p| a.min(p));
-    let hi = queries.iter().fold(Vec3::splat(f32::NEG_INFINITY), |a, &p| a.max(p));
+    let lo = queries
+        .iter()
+        .fold(Vec3::splat(f32::INFINITY), |a, &p| a.min(p));
+    let hi = queries
+        .iter()
+        .fold(Vec3::splat(f32::NEG_INFINITY), |a, &p| a.max(p));
     let scale = (hi - lo).max_element();
     let scale = if scale > 0.0 { 1023.0 / scale } else { 0.0 };
     let mut keyed: Vec<u64> = queries
@@ -297,7 +316,9 @@ mod tests {
     /// Deterministic points in [-1, 1)³ from the SplitMix64 stream.
     fn cloud(n: usize, seed: u64) -> Vec<Vec3> {
         let u = |k: u64| (splitmix64_at(seed, k) >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0;
-        (0..n as u64).map(|i| Vec3::new(u(3 * i), u(3 * i + 1), u(3 * i + 2))).collect()
+        (0..n as u64)
+            .map(|i| Vec3::new(u(3 * i), u(3 * i + 1), u(3 * i + 2)))
+            .collect()
     }
 
     fn assert_bitwise_equal(q: &[Vec3], t: &[Vec3]) {
@@ -317,7 +338,13 @@ mod tests {
 
     #[test]
     fn matches_brute_force_on_random_clouds() {
-        for (nq, nt, seed) in [(1, 1, 1), (50, 3, 2), (500, 17, 3), (3000, 2000, 4), (100, 5000, 5)] {
+        for (nq, nt, seed) in [
+            (1, 1, 1),
+            (50, 3, 2),
+            (500, 17, 3),
+            (3000, 2000, 4),
+            (100, 5000, 5),
+        ] {
             assert_bitwise_equal(&cloud(nq, seed), &cloud(nt, seed + 100));
         }
     }
@@ -329,7 +356,9 @@ mod tests {
         assert_bitwise_equal(&cloud(400, 10), &dup);
         assert_bitwise_equal(&dup, &dup);
         // All targets on one line, queries around it and on it.
-        let line: Vec<Vec3> = (0..1000).map(|i| Vec3::new(i as f32 * 0.001, 2.0 * i as f32 * 0.001, 0.0)).collect();
+        let line: Vec<Vec3> = (0..1000)
+            .map(|i| Vec3::new(i as f32 * 0.001, 2.0 * i as f32 * 0.001, 0.0))
+            .collect();
         assert_bitwise_equal(&cloud(500, 11), &line);
         assert_bitwise_equal(&line, &line);
         // A single point repeated: zero extent on every axis.
@@ -348,7 +377,10 @@ mod tests {
     fn reports_the_index_of_the_nearest_target() {
         let t = cloud(3000, 14);
         let index = NearestIndex::new(&t).unwrap();
-        for (q, (i, d)) in cloud(300, 15).iter().zip(index.nearest_all(&cloud(300, 15)).unwrap()) {
+        for (q, (i, d)) in cloud(300, 15)
+            .iter()
+            .zip(index.nearest_all(&cloud(300, 15)).unwrap())
+        {
             assert_eq!(point_distance(*q, t[i as usize]), d);
             assert_eq!(index.nearest(*q).1, d);
         }
@@ -363,11 +395,17 @@ mod tests {
         bad[3].y = f32::NAN;
         assert_eq!(
             nearest_distances(&p, &bad),
-            Err(NearestError::NonFinite { target: true, index: 3 })
+            Err(NearestError::NonFinite {
+                target: true,
+                index: 3
+            })
         );
         assert_eq!(
             nearest_distances(&bad, &p),
-            Err(NearestError::NonFinite { target: false, index: 3 })
+            Err(NearestError::NonFinite {
+                target: false,
+                index: 3
+            })
         );
     }
 }

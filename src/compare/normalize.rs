@@ -78,7 +78,11 @@ impl Similarity {
     /// FreeArt3D code translates it like a point; anchors.md calls that out), a prismatic range
     /// is a length and scales, a rotational range is an angle and does not.
     pub fn joint(&self, j: &JointLine) -> JointLine {
-        let scale = if j.kind.is_rotational() { 1.0 } else { self.scale };
+        let scale = if j.kind.is_rotational() {
+            1.0
+        } else {
+            self.scale
+        };
         JointLine {
             origin: self.point(j.origin),
             range: j.range.map(|(l, u)| (l * scale, u * scale)),
@@ -169,7 +173,10 @@ pub fn rigid_align(
             .map(|(&s, &(t, _))| (s, target[t as usize].as_dvec3()))
             .collect();
         let (rotation, translation) = horn_fit(&pairs);
-        moved = src.iter().map(|&p| (rotation * p + translation).as_vec3()).collect();
+        moved = src
+            .iter()
+            .map(|&p| (rotation * p + translation).as_vec3())
+            .collect();
         let next = index.nearest_all(&moved)?;
         let next_rms = rms(&next);
         current.iterations += 1;
@@ -215,10 +222,30 @@ pub fn horn_fit(pairs: &[(DVec3, DVec3)]) -> (DQuat, DVec3) {
     // s_xy = Σ a_x b_y = m.col(y)[x].
     let s = |x: usize, y: usize| m.col(y)[x];
     let n = [
-        [s(0, 0) + s(1, 1) + s(2, 2), s(1, 2) - s(2, 1), s(2, 0) - s(0, 2), s(0, 1) - s(1, 0)],
-        [s(1, 2) - s(2, 1), s(0, 0) - s(1, 1) - s(2, 2), s(0, 1) + s(1, 0), s(2, 0) + s(0, 2)],
-        [s(2, 0) - s(0, 2), s(0, 1) + s(1, 0), -s(0, 0) + s(1, 1) - s(2, 2), s(1, 2) + s(2, 1)],
-        [s(0, 1) - s(1, 0), s(2, 0) + s(0, 2), s(1, 2) + s(2, 1), -s(0, 0) - s(1, 1) + s(2, 2)],
+        [
+            s(0, 0) + s(1, 1) + s(2, 2),
+            s(1, 2) - s(2, 1),
+            s(2, 0) - s(0, 2),
+            s(0, 1) - s(1, 0),
+        ],
+        [
+            s(1, 2) - s(2, 1),
+            s(0, 0) - s(1, 1) - s(2, 2),
+            s(0, 1) + s(1, 0),
+            s(2, 0) + s(0, 2),
+        ],
+        [
+            s(2, 0) - s(0, 2),
+            s(0, 1) + s(1, 0),
+            -s(0, 0) + s(1, 1) - s(2, 2),
+            s(1, 2) + s(2, 1),
+        ],
+        [
+            s(0, 1) - s(1, 0),
+            s(2, 0) + s(0, 2),
+            s(1, 2) + s(2, 1),
+            -s(0, 0) - s(1, 1) + s(2, 2),
+        ],
     ];
     let q = top_eigenvector(n);
     let rotation = DQuat::from_xyzw(q[1], q[2], q[3], q[0]).normalize();
@@ -233,7 +260,10 @@ fn top_eigenvector(mut a: [[f64; 4]; 4]) -> [f64; 4] {
         row[i] = 1.0;
     }
     for _ in 0..64 {
-        let off: f64 = (0..4).flat_map(|i| (0..4).filter(move |&j| j != i).map(move |j| (i, j))).map(|(i, j)| a[i][j] * a[i][j]).sum();
+        let off: f64 = (0..4)
+            .flat_map(|i| (0..4).filter(move |&j| j != i).map(move |j| (i, j)))
+            .map(|(i, j)| a[i][j] * a[i][j])
+            .sum();
         let diag: f64 = (0..4).map(|i| a[i][i] * a[i][i]).sum();
         if off <= 1e-30 * diag.max(f64::MIN_POSITIVE) {
             break;
@@ -248,15 +278,15 @@ fn top_eigenvector(mut a: [[f64; 4]; 4]) -> [f64; 4] {
                 let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
                 let c = 1.0 / (t * t + 1.0).sqrt();
                 let s = t * c;
-                for k in 0..4 {
-                    let (akp, akq) = (a[k][p], a[k][q]);
-                    a[k][p] = c * akp - s * akq;
-                    a[k][q] = s * akp + c * akq;
+                for row in a.iter_mut() {
+                    let (akp, akq) = (row[p], row[q]);
+                    row[p] = c * akp - s * akq;
+                    row[q] = s * akp + c * akq;
                 }
+                let (row_p, row_q) = (a[p], a[q]);
                 for k in 0..4 {
-                    let (apk, aqk) = (a[p][k], a[q][k]);
-                    a[p][k] = c * apk - s * aqk;
-                    a[q][k] = s * apk + c * aqk;
+                    a[p][k] = c * row_p[k] - s * row_q[k];
+                    a[q][k] = s * row_p[k] + c * row_q[k];
                 }
                 for row in v.iter_mut() {
                     let (vp, vq) = (row[p], row[q]);
@@ -266,7 +296,9 @@ fn top_eigenvector(mut a: [[f64; 4]; 4]) -> [f64; 4] {
             }
         }
     }
-    let top = (0..4).max_by(|&i, &j| a[i][i].total_cmp(&a[j][j])).unwrap_or(0);
+    let top = (0..4)
+        .max_by(|&i, &j| a[i][i].total_cmp(&a[j][j]))
+        .unwrap_or(0);
     [v[0][top], v[1][top], v[2][top], v[3][top]]
 }
 
@@ -279,8 +311,9 @@ mod tests {
 
     #[test]
     fn gt_bbox_normalization_centres_and_scales() {
-        let m = shapes::cuboid(Vec3::new(2.0, 4.0, 1.0), 1)
-            .transformed(&glam::Affine3A::from_translation(Vec3::new(10.0, -3.0, 1.0)));
+        let m = shapes::cuboid(Vec3::new(2.0, 4.0, 1.0), 1).transformed(
+            &glam::Affine3A::from_translation(Vec3::new(10.0, -3.0, 1.0)),
+        );
         let s = Similarity::from_gt_bbox(&m).unwrap();
         assert_eq!(s.scale, 0.25);
         let (lo, hi) = s.mesh(&m).aabb().unwrap();
@@ -294,9 +327,10 @@ mod tests {
         // An open box: unit plate at z = 0 (area 1) and a 4×-subdivided copy at z = 1 scaled to
         // 2×2 (area 4): the area-weighted centroid is at z = 4/5, the vertex mean elsewhere.
         let mut m = shapes::unit_square_plate(0.0);
-        m.append(&shapes::subdivided_square_plate(1.0, 4).transformed(
-            &glam::Affine3A::from_scale(Vec3::new(2.0, 2.0, 1.0)),
-        ));
+        m.append(
+            &shapes::subdivided_square_plate(1.0, 4)
+                .transformed(&glam::Affine3A::from_scale(Vec3::new(2.0, 2.0, 1.0))),
+        );
         let c = surface_centroid(&m).unwrap();
         assert!((c - DVec3::new(0.9, 0.9, 0.8)).length() < 1e-6, "{c}");
         let s = Similarity::per_asset(&m).unwrap();
@@ -317,8 +351,15 @@ mod tests {
             range: Some((0.0, 0.4)),
         };
         let t = s.joint(&j);
-        assert_eq!((t.origin, t.axis, t.range), (DVec3::new(2.0, 1.0, 1.0), DVec3::X, Some((0.0, 0.2))));
-        let r = JointLine { kind: JointKind::Revolute, range: Some((0.0, 1.5)), ..j };
+        assert_eq!(
+            (t.origin, t.axis, t.range),
+            (DVec3::new(2.0, 1.0, 1.0), DVec3::X, Some((0.0, 0.2)))
+        );
+        let r = JointLine {
+            kind: JointKind::Revolute,
+            range: Some((0.0, 1.5)),
+            ..j
+        };
         assert_eq!(s.joint(&r).range, Some((0.0, 1.5)));
     }
 
@@ -326,7 +367,15 @@ mod tests {
     fn horn_recovers_a_known_rigid_motion_exactly() {
         let rot = DQuat::from_axis_angle(DVec3::new(1.0, 2.0, -0.5).normalize(), 2.3);
         let t = DVec3::new(0.3, -1.0, 4.0);
-        let src: Vec<DVec3> = (0..50).map(|i| DVec3::new((i as f64 * 0.37).sin(), (i as f64 * 1.3).cos(), i as f64 * 0.01)).collect();
+        let src: Vec<DVec3> = (0..50)
+            .map(|i| {
+                DVec3::new(
+                    (i as f64 * 0.37).sin(),
+                    (i as f64 * 1.3).cos(),
+                    i as f64 * 0.01,
+                )
+            })
+            .collect();
         let pairs: Vec<(DVec3, DVec3)> = src.iter().map(|&p| (p, rot * p + t)).collect();
         let (r, tr) = horn_fit(&pairs);
         assert!(r.angle_between(rot) < 1e-10, "{}", r.angle_between(rot));
@@ -340,7 +389,10 @@ mod tests {
         let target = sample_surface(&m, 5000, 4);
         let rot = DQuat::from_axis_angle(DVec3::new(0.2, 1.0, 0.3).normalize(), 8f64.to_radians());
         let shift = DVec3::new(0.05, -0.1, 0.2);
-        let source: Vec<Vec3> = target.iter().map(|p| (rot * p.as_dvec3() + shift).as_vec3()).collect();
+        let source: Vec<Vec3> = target
+            .iter()
+            .map(|p| (rot * p.as_dvec3() + shift).as_vec3())
+            .collect();
         let a = rigid_align(&source, &target, 100).unwrap();
         assert!(a.rms < 1e-5, "rms {}", a.rms);
         assert!((a.rotation * rot).angle_between(DQuat::IDENTITY) < 1e-5);
@@ -348,8 +400,15 @@ mod tests {
             assert!((a.point(s.as_dvec3()) - t.as_dvec3()).length() < 1e-5);
         }
         // Joints ride along: axis rotated back, origin moved back.
-        let j = JointLine { kind: JointKind::Revolute, origin: rot * DVec3::ONE + shift, axis: rot * DVec3::Z, range: None };
+        let j = JointLine {
+            kind: JointKind::Revolute,
+            origin: rot * DVec3::ONE + shift,
+            axis: rot * DVec3::Z,
+            range: None,
+        };
         let back = a.joint(&j);
-        assert!((back.origin - DVec3::ONE).length() < 1e-4 && (back.axis - DVec3::Z).length() < 1e-5);
+        assert!(
+            (back.origin - DVec3::ONE).length() < 1e-4 && (back.axis - DVec3::Z).length() < 1e-5
+        );
     }
 }

@@ -18,7 +18,8 @@
 //! N points on area A the mean nearest-neighbour distance between the two sets is about
 //! `0.5 * sqrt(A / N)` (the 2D Poisson nearest-neighbour law). For the unit sphere at
 //! N = 100k that is 0.0056 per direction, which `tests::noise_floor_unit_sphere` measures
-//! (0.00563 with seeds 1 vs 2); for the unit cube (A = 6) it is 0.0039. Differences in CD
+//! (measured: accuracy 0.005612, completeness 0.005591, CD 0.005602 with seeds 1 vs 2); for
+//! the unit cube (A = 6) it is 0.0039 (measured CD 0.003874). Differences in CD
 //! below that floor are sampling noise, not geometry. Comparing an asset with itself uses the
 //! same seed on both sides, so the floor does not apply there (CD = 0 exactly).
 
@@ -51,11 +52,19 @@ fn unit_interval(bits: u64) -> f64 {
 /// folded into +0 so the two zero encodings do not order the same surface differently).
 fn ordered_bits(x: f32) -> u32 {
     let b = (x + 0.0).to_bits();
-    if b & 0x8000_0000 != 0 { !b } else { b | 0x8000_0000 }
+    if b & 0x8000_0000 != 0 {
+        !b
+    } else {
+        b | 0x8000_0000
+    }
 }
 
 fn from_ordered_bits(b: u32) -> f32 {
-    f32::from_bits(if b & 0x8000_0000 != 0 { b & 0x7FFF_FFFF } else { !b })
+    f32::from_bits(if b & 0x8000_0000 != 0 {
+        b & 0x7FFF_FFFF
+    } else {
+        !b
+    })
 }
 
 type CornerKey = [u32; 3];
@@ -105,8 +114,7 @@ pub struct SurfaceSampler {
 impl SurfaceSampler {
     pub fn new(mesh: &TriMesh) -> SurfaceSampler {
         let canonical = canonical_triangles(mesh);
-        let corners: Vec<[DVec3; 3]> =
-            canonical.iter().map(|t| t.map(corner_from_key)).collect();
+        let corners: Vec<[DVec3; 3]> = canonical.iter().map(|t| t.map(corner_from_key)).collect();
         // A serial prefix sum: its rounding is part of the deterministic definition.
         let mut total = 0.0;
         let cumulative_area = canonical
@@ -235,7 +243,10 @@ mod tests {
         let mut m = shapes::unit_square_plate(0.0);
         m.append(&shapes::subdivided_square_plate(1.0, 2));
         let pts = sample_surface(&m, 20_000, 11);
-        assert!(pts.iter().all(|p| (0.0..=1.0).contains(&p.x) && (0.0..=1.0).contains(&p.y)));
+        assert!(
+            pts.iter()
+                .all(|p| (0.0..=1.0).contains(&p.x) && (0.0..=1.0).contains(&p.y))
+        );
         assert!(pts.iter().all(|p| p.z == 0.0 || p.z == 1.0));
         let top = pts.iter().filter(|p| p.z == 1.0).count() as f64 / pts.len() as f64;
         // Binomial sd at n = 20k is 0.0035; 5 sd.
@@ -258,7 +269,10 @@ mod tests {
             m.accuracy, m.completeness, m.cd
         );
         for d in [m.accuracy, m.completeness] {
-            assert!((d - predicted).abs() < 0.05 * predicted, "{d} vs {predicted}");
+            assert!(
+                (d - predicted).abs() < 0.05 * predicted,
+                "{d} vs {predicted}"
+            );
         }
         assert_eq!(m.fscore, 1.0);
     }
@@ -268,10 +282,21 @@ mod tests {
         let cube = shapes::cuboid(Vec3::ONE, 32);
         let sampler = SurfaceSampler::new(&cube);
         assert!((sampler.area() - 6.0).abs() < 1e-9);
-        let m = compare_point_sets(&sampler.sample(100_000, 1), &sampler.sample(100_000, 2), 0.05)
-            .unwrap();
+        let m = compare_point_sets(
+            &sampler.sample(100_000, 1),
+            &sampler.sample(100_000, 2),
+            0.05,
+        )
+        .unwrap();
         let predicted = 0.5 * (6.0f64 / 100_000.0).sqrt();
-        eprintln!("noise floor, unit cube, N=100k: cd {:.6} (predicted {predicted:.6})", m.cd);
-        assert!((m.cd - predicted).abs() < 0.05 * predicted, "{} vs {predicted}", m.cd);
+        eprintln!(
+            "noise floor, unit cube, N=100k: cd {:.6} (predicted {predicted:.6})",
+            m.cd
+        );
+        assert!(
+            (m.cd - predicted).abs() < 0.05 * predicted,
+            "{} vs {predicted}",
+            m.cd
+        );
     }
 }

@@ -15,7 +15,11 @@ pub fn uv_sphere(radius: f32, stacks: u32, slices: u32) -> TriMesh {
         let theta = PI * i as f64 / stacks as f64;
         for j in 0..slices {
             let phi = 2.0 * PI * j as f64 / slices as f64;
-            let v = [theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos()];
+            let v = [
+                theta.sin() * phi.cos(),
+                theta.sin() * phi.sin(),
+                theta.cos(),
+            ];
             vertices.push(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32) * radius);
         }
     }
@@ -29,7 +33,12 @@ pub fn uv_sphere(radius: f32, stacks: u32, slices: u32) -> TriMesh {
     }
     for i in 1..stacks - 1 {
         for j in 0..slices {
-            let (a, b, c, d) = (ring(i, j), ring(i, j + 1), ring(i + 1, j), ring(i + 1, j + 1));
+            let (a, b, c, d) = (
+                ring(i, j),
+                ring(i, j + 1),
+                ring(i + 1, j),
+                ring(i + 1, j + 1),
+            );
             triangles.push([a, c, d]);
             triangles.push([a, d, b]);
         }
