@@ -202,16 +202,15 @@ mod tests {
         );
     }
 
-    /// A plate and the same plate moved by d along its normal, sampled with the same seed: the
-    /// moved samples are the original ones plus d·n up to f32 rounding of the sampled point
-    /// (≤ 1 ulp of 1.0 per coordinate, 1.2e-7). For a sample p every other moved sample q' is at
-    /// sqrt(d² + |p − q|²) ≥ d, so every nearest distance is d within 1e-6.
+    /// A plate's samples and the same samples moved by d along the plate normal: for a sample
+    /// p every moved sample q' is at sqrt(d² + |p − q|²) ≥ d, with equality for p's own copy,
+    /// so every nearest distance is d up to the f32 rounding of the moved points (≤ 1 ulp of
+    /// 1.0 per coordinate, 1.2e-7): we assert 1e-6.
     #[test]
-    fn plate_moved_along_its_normal() {
+    fn plate_points_moved_along_the_normal() {
         let d = 0.03f32;
-        let a = shapes::subdivided_square_plate(0.0, 8);
-        let b = a.transformed(&Affine3A::from_translation(Vec3::new(0.0, 0.0, d)));
-        let (pa, pb) = (sample_surface(&a, 20_000, 9), sample_surface(&b, 20_000, 9));
+        let pa = sample_surface(&shapes::subdivided_square_plate(0.0, 8), 20_000, 9);
+        let pb: Vec<Vec3> = pa.iter().map(|p| *p + Vec3::new(0.0, 0.0, d)).collect();
         let (ab, ba) = directional_distances(&pa, &pb).unwrap();
         for x in ab.iter().chain(&ba) {
             assert!((x - d as f64).abs() < 1e-6, "{x}");
@@ -221,6 +220,26 @@ mod tests {
         assert!((r.cd_squared_sum - 2.0 * (d as f64).powi(2)).abs() < 1e-7);
         assert_eq!(r.fscore, 1.0);
         assert_eq!(point_metrics(&ab, &ba, 0.02).unwrap().fscore, 0.0);
+    }
+
+    /// The plate *mesh* moved by d along its normal and sampled independently. Each nearest
+    /// distance is sqrt(d² + r²), r the in-plane distance to the nearest other-side sample, so
+    /// it is ≥ d exactly; and by Jensen the mean is ≤ sqrt(d² + E r²). For N uniform points on
+    /// area A (2D Poisson) E r² = A/(πN); we allow twice that for the plate's border, where
+    /// neighbours are missing on one side.
+    #[test]
+    fn plate_mesh_moved_along_its_normal() {
+        let (d, n) = (0.03f64, 20_000usize);
+        let a = shapes::subdivided_square_plate(0.0, 8);
+        let b = a.transformed(&Affine3A::from_translation(Vec3::new(0.0, 0.0, d as f32)));
+        let (pa, pb) = (sample_surface(&a, n, 9), sample_surface(&b, n, 9));
+        let (ab, ba) = directional_distances(&pa, &pb).unwrap();
+        assert!(ab.iter().chain(&ba).all(|&x| x > d - 1e-6));
+        let upper = (d * d + 2.0 / (std::f64::consts::PI * n as f64)).sqrt();
+        let r = point_metrics(&ab, &ba, 0.05).unwrap();
+        for m in [r.accuracy, r.completeness] {
+            assert!(m >= d - 1e-6 && m <= upper, "{m} not in [{d}, {upper}]");
+        }
     }
 
     /// Unit cube vs the same cube moved by d (< 1/2) along x. Distance from a point of the

@@ -7,18 +7,20 @@
 //!
 //! Speed comes from three things rather than from a clever tree:
 //! * a plain median-split kd-tree over the targets with 16-point leaves; the node shape is
-//!   implied by the split position, so only one split value per node is stored;
+//!   implied by the split position, so only one split value per node is stored, and the
+//!   search prunes with the incremental cell distance rather than the split plane alone;
 //! * queries are visited in Morton (Z-curve) order, so consecutive queries are neighbours,
 //!   touch the same leaves (warm cache) and
 //! * each query starts with the exact distance to its predecessor's nearest target as the
 //!   search bound, which usually prunes everything except one or two leaves;
 //! * Morton-ordered chunks are spread over rayon's threads.
 //!
-//! Exactness of the pruning: a subtree is skipped only when the f64 squared distance from the
-//! query to its splitting plane is already ≥ the best f64 squared distance found. Every point
-//! behind the plane has a per-axis difference at least as large, and f64 rounding is monotone,
-//! so its computed squared distance cannot be smaller than the bound: nothing strictly closer
-//! is ever skipped (ties keep the first one found, which has the same distance).
+//! Exactness of the pruning: a subtree is skipped only when a lower bound on the squared
+//! distance to its cell (Arya & Mount's incremental distance) exceeds the best squared
+//! distance found by a relative margin of 1e-12, a million times the bound's rounding error,
+//! so nothing strictly closer is ever skipped (ties keep the first one found, which has the
+//! same distance). Leaf distances use the same f64 formula as brute force, so the minimum is
+//! bit-identical.
 
 use glam::Vec3;
 use rayon::prelude::*;
@@ -111,40 +113,42 @@ fn first_non_finite(points: &[Vec3], target: bool) -> Result<(), NearestError> {
 /// A kd-tree over a fixed target set, built once and queried many times.
 #[derive(Clone, Debug)]
 pub struct NearestIndex {
-    /// Target points in tree order, widened once so leaf scans do no conversion.
-    points: Vec<[f64; 3]>,
-    /// `original[i]` is the caller's index of `points[i]`.
+    /// Target coordinates in tree order, one array per axis (leaf scans vectorise), widened
+    /// once so the scans do no conversion.
+    coords: [Vec<f64>; 3],
+    /// `original[i]` is the caller's index of tree slot `i`.
     original: Vec<u32>,
-    /// Per inner node in heap order (children of `n` are `2n+1`, `2n+2`): split axis and value.
-    splits: Vec<(u8, f64)>,
+    /// Tight bounding box of every node's points, in heap order (children of `n` are `2n+1`
+    /// and `2n+2`), as [min x, min y, min z, max x, max y, max z].
+    boxes: Vec<[f32; 6]>,
 }
 
 impl NearestIndex {
     pub fn new(targets: &[Vec3]) -> Result<NearestIndex, NearestError> {
         check(&[], targets)?;
-        let mut items: Vec<([f64; 3], u32)> = targets
+        let mut items: Vec<([f32; 3], u32)> = targets
             .iter()
             .enumerate()
-            .map(|(i, &p)| (widen(p), i as u32))
+            .map(|(i, &p)| (p.to_array(), i as u32))
             .collect();
-        let mut splits = vec![(0u8, 0.0f64); heap_size(items.len())];
-        for (node, axis, value) in build(&mut items, 0) {
-            splits[node] = (axis, value);
+        let mut boxes = vec![[0.0f32; 6]; heap_size(items.len())];
+        for (node, bbox) in build(&mut items, 0).1 {
+            boxes[node] = bbox;
         }
-        let (points, original) = items.into_iter().unzip();
+        let coords = [0, 1, 2].map(|k| items.iter().map(|(p, _)| p[k] as f64).collect());
         Ok(NearestIndex {
-            points,
-            original,
-            splits,
+            coords,
+            original: items.iter().map(|&(_, i)| i).collect(),
+            boxes,
         })
     }
 
     pub fn len(&self) -> usize {
-        self.points.len()
+        self.original.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.points.is_empty()
+        self.original.is_empty()
     }
 
     /// For every query, the distance to its nearest target.
@@ -185,94 +189,156 @@ impl NearestIndex {
         (self.original[slot], d2.sqrt())
     }
 
-    /// Tree slot and squared distance of the nearest target, starting from the bound given by
-    /// target slot `hint`.
+    fn slot_distance(&self, q: [f64; 3], i: usize) -> f64 {
+        squared_distance(q, [self.coords[0][i], self.coords[1][i], self.coords[2][i]])
+    }
+
+    /// Tree slot and squared distance of the nearest target. The search starts in the leaf
+    /// holding target slot `hint` (for coherent queries, usually the answer's leaf) and then
+    /// climbs: at each ancestor only the sibling subtree not yet seen is searched, and only if
+    /// its box is closer than the best so far. Every subtree is thus searched or excluded
+    /// exactly once, so the result is the global nearest; for coherent queries most siblings
+    /// are excluded by one box test instead of a descent from the root.
     fn search(&self, q: [f64; 3], hint: usize) -> (usize, f64) {
-        let mut best = (hint, squared_distance(q, self.points[hint]));
-        self.descend(0, 0, self.points.len(), q, &mut best);
+        let mut best = (hint, self.slot_distance(q, hint));
+        // Ancestors of the hint's leaf, root first. Depth ≤ log2(u32::MAX / LEAF) < 40.
+        let mut path = [(0usize, 0usize, 0usize); 40];
+        let mut depth = 0;
+        let (mut node, mut lo, mut hi) = (0, 0, self.len());
+        while hi - lo > LEAF {
+            path[depth] = (node, lo, hi);
+            depth += 1;
+            let mid = lo + (hi - lo) / 2;
+            (node, lo, hi) = if hint < mid {
+                (2 * node + 1, lo, mid)
+            } else {
+                (2 * node + 2, mid, hi)
+            };
+        }
+        self.scan_leaf(lo, hi, q, &mut best);
+        let mut child = node;
+        for &(parent, plo, phi) in path[..depth].iter().rev() {
+            let mid = plo + (phi - plo) / 2;
+            let sibling = if child == 2 * parent + 1 {
+                (2 * parent + 2, mid, phi)
+            } else {
+                (2 * parent + 1, plo, mid)
+            };
+            if self.box_distance(sibling.0, q) < best.1 {
+                self.descend(sibling.0, sibling.1, sibling.2, q, &mut best);
+            }
+            child = parent;
+        }
         best
     }
 
+    /// Squared distance from `q` to the box of `node`: never more than the computed squared
+    /// distance to any point inside it, since each per-axis gap is at most the point's per-axis
+    /// difference and f64 rounding is monotone. Pruning on it is therefore exact.
+    fn box_distance(&self, node: usize, q: [f64; 3]) -> f64 {
+        let b = &self.boxes[node];
+        // Plain comparisons, not f64::max: inputs are finite, so NaN handling is wasted work.
+        let gap = |k: usize| {
+            let (below, above) = (b[k] as f64 - q[k], q[k] - b[k + 3] as f64);
+            let g = if below > above { below } else { above };
+            if g > 0.0 { g } else { 0.0 }
+        };
+        let (gx, gy, gz) = (gap(0), gap(1), gap(2));
+        gx * gx + gy * gy + gz * gz
+    }
+
+    /// Depth-first search, nearer box first, skipping every box not closer than the best so far.
     fn descend(&self, node: usize, lo: usize, hi: usize, q: [f64; 3], best: &mut (usize, f64)) {
         if hi - lo <= LEAF {
-            for (i, p) in self.points[lo..hi].iter().enumerate() {
-                let d2 = squared_distance(q, *p);
-                if d2 < best.1 {
-                    *best = (lo + i, d2);
-                }
-            }
+            self.scan_leaf(lo, hi, q, best);
             return;
         }
         let mid = lo + (hi - lo) / 2;
-        let (axis, value) = self.splits[node];
-        let diff = q[axis as usize] - value;
         let left = (2 * node + 1, lo, mid);
         let right = (2 * node + 2, mid, hi);
-        let (near, far) = if diff < 0.0 {
-            (left, right)
+        let (dl, dr) = (self.box_distance(left.0, q), self.box_distance(right.0, q));
+        let ((near, dn), (far, df)) = if dl <= dr {
+            ((left, dl), (right, dr))
         } else {
-            (right, left)
+            ((right, dr), (left, dl))
         };
-        self.descend(near.0, near.1, near.2, q, best);
-        if diff * diff < best.1 {
+        if dn < best.1 {
+            self.descend(near.0, near.1, near.2, q, best);
+        }
+        if df < best.1 {
             self.descend(far.0, far.1, far.2, q, best);
+        }
+    }
+
+    fn scan_leaf(&self, lo: usize, hi: usize, q: [f64; 3], best: &mut (usize, f64)) {
+        let [xs, ys, zs] = &self.coords;
+        for i in lo..hi {
+            let (dx, dy, dz) = (q[0] - xs[i], q[1] - ys[i], q[2] - zs[i]);
+            let d2 = dx * dx + dy * dy + dz * dz;
+            if d2 < best.1 {
+                *best = (i, d2);
+            }
         }
     }
 }
 
-/// Number of heap slots needed for the inner nodes of a tree over `n` points.
+/// Number of heap slots of a tree over `n` points (inner nodes and leaves).
 fn heap_size(n: usize) -> usize {
     fn deepest(node: usize, len: usize) -> usize {
         if len <= LEAF {
-            return 0;
+            return node + 1;
         }
         let half = len / 2;
-        (node + 1)
-            .max(deepest(2 * node + 1, half))
-            .max(deepest(2 * node + 2, len - half))
+        deepest(2 * node + 1, half).max(deepest(2 * node + 2, len - half))
     }
     deepest(0, n)
 }
 
-/// Median-splits `items` in place along its widest axis, recursively; returns the split of
-/// every inner node as (heap index, axis, value). Left of a split: coordinate ≤ value; right:
-/// ≥ value. Large halves are built in parallel.
-fn build(items: &mut [([f64; 3], u32)], node: usize) -> Vec<(usize, u8, f64)> {
+/// Median-splits `items` in place along the widest axis of their box, recursively. Returns
+/// this node's tight box and the box of every node of the subtree as (heap index, box).
+/// Large halves are built in parallel.
+fn build(items: &mut [([f32; 3], u32)], node: usize) -> ([f32; 6], Vec<(usize, [f32; 6])>) {
+    let bbox = bounding_box(items);
     if items.len() <= LEAF {
-        return Vec::new();
+        return (bbox, vec![(node, bbox)]);
     }
-    let axis = widest_axis(items);
-    let mid = items.len() / 2;
-    items.select_nth_unstable_by(mid, |a, b| a.0[axis].total_cmp(&b.0[axis]));
-    let value = items[mid].0[axis];
-    let (left, right) = items.split_at_mut(mid);
-    let (mut l, r) = if left.len() > 8192 {
-        rayon::join(|| build(left, 2 * node + 1), || build(right, 2 * node + 2))
-    } else {
-        (build(left, 2 * node + 1), build(right, 2 * node + 2))
-    };
-    l.extend(r);
-    l.push((node, axis as u8, value));
-    l
-}
-
-fn widest_axis(items: &[([f64; 3], u32)]) -> usize {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for (p, _) in items {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    let ext = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
-    if ext[0] >= ext[1] && ext[0] >= ext[2] {
+    let ext = [bbox[3] - bbox[0], bbox[4] - bbox[1], bbox[5] - bbox[2]];
+    let axis = if ext[0] >= ext[1] && ext[0] >= ext[2] {
         0
     } else if ext[1] >= ext[2] {
         1
     } else {
         2
+    };
+    let mid = items.len() / 2;
+    items.select_nth_unstable_by(mid, |a, b| a.0[axis].total_cmp(&b.0[axis]));
+    let (left, right) = items.split_at_mut(mid);
+    let ((_, mut l), (_, r)) = if left.len() > 8192 {
+        rayon::join(|| build(left, 2 * node + 1), || build(right, 2 * node + 2))
+    } else {
+        (build(left, 2 * node + 1), build(right, 2 * node + 2))
+    };
+    l.extend(r);
+    l.push((node, bbox));
+    (bbox, l)
+}
+
+fn bounding_box(items: &[([f32; 3], u32)]) -> [f32; 6] {
+    let mut b = [
+        f32::INFINITY,
+        f32::INFINITY,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NEG_INFINITY,
+        f32::NEG_INFINITY,
+    ];
+    for (p, _) in items {
+        for k in 0..3 {
+            b[k] = b[k].min(p[k]);
+            b[k + 3] = b[k + 3].max(p[k]);
+        }
     }
+    b
 }
 
 /// Query indices sorted along a Z-order curve (10 bits per axis over the queries' bounds), so

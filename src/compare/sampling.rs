@@ -4,9 +4,9 @@
 //! (trimesh `sample_surface`, pytorch3d `sample_points_from_meshes`); we do the same, with three
 //! deliberate differences:
 //!
-//! * the random numbers come from a counter-based SplitMix64 stream: point `i` uses the draws
-//!   number `3i`, `3i+1`, `3i+2` of the stream for `seed`, so the result does not depend on
-//!   how rayon splits the work;
+//! * the random numbers come from a counter-based SplitMix64 stream: point `i` uses draws
+//!   `4i` .. `4i+3` of the stream for `seed` (alias-table column, alias coin, two barycentric
+//!   coordinates), so the result does not depend on how rayon splits the work;
 //! * the triangles are put in a canonical order first (corners sorted, then triangles sorted by
 //!   their corner coordinates), so the points depend only on the *set of triangles*: reordering
 //!   faces, rotating a face's corners, flipping its winding or re-indexing / welding vertices
@@ -24,7 +24,7 @@
 //! same seed on both sides, so the floor does not apply there (CD = 0 exactly).
 
 use crate::mesh::TriMesh;
-use glam::{DVec3, Vec3};
+use glam::Vec3;
 use rayon::prelude::*;
 
 /// SplitMix64's increment (2^64 / golden ratio).
@@ -59,90 +59,112 @@ fn ordered_bits(x: f32) -> u32 {
     }
 }
 
-fn from_ordered_bits(b: u32) -> f32 {
-    f32::from_bits(if b & 0x8000_0000 != 0 {
-        b & 0x7FFF_FFFF
-    } else {
-        !b
-    })
-}
-
 type CornerKey = [u32; 3];
 
 fn corner_key(v: Vec3) -> CornerKey {
     [ordered_bits(v.x), ordered_bits(v.y), ordered_bits(v.z)]
 }
 
-fn corner_from_key(k: CornerKey) -> DVec3 {
-    DVec3::new(
-        from_ordered_bits(k[0]) as f64,
-        from_ordered_bits(k[1]) as f64,
-        from_ordered_bits(k[2]) as f64,
-    )
+/// A sampleable triangle: corners in canonical order (sorted by [`corner_key`]) and its area
+/// computed from that order, so that the area's rounding does not depend on the input order.
+struct Canonical {
+    corners: [Vec3; 3],
+    area: f64,
+    hash: u64,
 }
 
-/// The sampleable triangles of `mesh`, each with its corners sorted, the list sorted.
-fn canonical_triangles(mesh: &TriMesh) -> Vec<[CornerKey; 3]> {
-    let mut tris: Vec<[CornerKey; 3]> = (0..mesh.triangles.len())
+fn canonical(c: [Vec3; 3]) -> Option<Canonical> {
+    if !c.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let mut keyed = c.map(|v| (corner_key(v), v));
+    keyed.sort_unstable_by_key(|k| k.0);
+    let corners = keyed.map(|k| k.1);
+    let [a, b, c] = corners.map(Vec3::as_dvec3);
+    let area = 0.5 * (b - a).cross(c - a).length();
+    let hash = triangle_hash(&keyed.map(|k| k.0));
+    (area > 0.0).then_some(Canonical {
+        corners,
+        area,
+        hash,
+    })
+}
+
+/// Hash of a canonical triangle: orders triangles independently of the mesh's face order
+/// while sorting only 16-byte (hash, index) pairs.
+fn triangle_hash(key: &[CornerKey; 3]) -> u64 {
+    key.as_flattened().chunks(2).fold(GOLDEN_GAMMA, |h, w| {
+        let word = (w[0] as u64) << 32 | w.get(1).copied().unwrap_or(0) as u64;
+        mix64(h ^ word)
+    })
+}
+
+/// The sampleable triangles of `mesh` in canonical order: by hash, ties by the corner
+/// coordinates, so equal hashes cannot reintroduce a face-order dependence.
+fn canonical_triangles(mesh: &TriMesh) -> (Vec<Canonical>, Vec<u32>) {
+    let tris: Vec<Canonical> = (0..mesh.triangles.len())
         .into_par_iter()
-        .filter_map(|i| mesh.corners(i))
-        .filter(|c| c.iter().all(|v| v.is_finite()))
-        .map(|c| {
-            let mut t = c.map(corner_key);
-            t.sort_unstable();
-            t
-        })
-        .filter(|t| triangle_area(t) > 0.0)
+        .filter_map(|i| canonical(mesh.corners(i)?))
         .collect();
-    tris.par_sort_unstable();
-    tris
+    let mut order: Vec<(u64, u32)> = tris
+        .iter()
+        .enumerate()
+        .map(|(i, t)| (t.hash, i as u32))
+        .collect();
+    let key = |i: u32| tris[i as usize].corners.map(corner_key);
+    order.par_sort_unstable_by(|a, b| a.0.cmp(&b.0).then_with(|| key(a.1).cmp(&key(b.1))));
+    (tris, order.into_iter().map(|(_, i)| i).collect())
 }
 
-fn triangle_area(t: &[CornerKey; 3]) -> f64 {
-    let [a, b, c] = t.map(corner_from_key);
-    0.5 * (b - a).cross(c - a).length()
+/// One column of the alias table, with the triangle it stands for (one cache line per draw).
+#[derive(Clone, Copy, Debug)]
+struct Column {
+    /// Probability of keeping this column's own triangle rather than `alias`.
+    keep: f64,
+    alias: u32,
+    corners: [Vec3; 3],
 }
 
-/// The sampling distribution of one surface: canonical triangles and their cumulative areas.
-/// Build it once to sample the same surface with several seeds.
+/// The sampling distribution of one surface: Walker/Vose alias table over the canonical
+/// triangles, O(1) per draw. Build it once to sample the same surface with several seeds.
 #[derive(Clone, Debug)]
 pub struct SurfaceSampler {
-    corners: Vec<[DVec3; 3]>,
-    cumulative_area: Vec<f64>,
+    columns: Vec<Column>,
+    area: f64,
 }
 
 impl SurfaceSampler {
     pub fn new(mesh: &TriMesh) -> SurfaceSampler {
-        let canonical = canonical_triangles(mesh);
-        let corners: Vec<[DVec3; 3]> = canonical.iter().map(|t| t.map(corner_from_key)).collect();
-        // A serial prefix sum: its rounding is part of the deterministic definition.
-        let mut total = 0.0;
-        let cumulative_area = canonical
-            .iter()
-            .map(|t| {
-                total += triangle_area(t);
-                total
+        let (tris, order) = canonical_triangles(mesh);
+        // A serial sum in canonical order: its rounding is part of the deterministic definition.
+        let area: f64 = order.iter().map(|&i| tris[i as usize].area).sum();
+        let scale = tris.len() as f64 / area;
+        let mut columns: Vec<Column> = order
+            .par_iter()
+            .enumerate()
+            .map(|(k, &i)| Column {
+                keep: tris[i as usize].area * scale,
+                alias: k as u32,
+                corners: tris[i as usize].corners,
             })
             .collect();
-        SurfaceSampler {
-            corners,
-            cumulative_area,
-        }
+        fill_aliases(&mut columns);
+        SurfaceSampler { columns, area }
     }
 
     /// Total sampleable area.
     pub fn area(&self) -> f64 {
-        self.cumulative_area.last().copied().unwrap_or(0.0)
+        self.area
     }
 
     /// Number of triangles that carry area.
     pub fn triangle_count(&self) -> usize {
-        self.corners.len()
+        self.columns.len()
     }
 
     /// `n` points; empty when the surface has no area.
     pub fn sample(&self, n: usize, seed: u64) -> Vec<Vec3> {
-        if self.corners.is_empty() {
+        if self.columns.is_empty() {
             return Vec::new();
         }
         (0..n as u64)
@@ -152,18 +174,43 @@ impl SurfaceSampler {
     }
 
     fn point(&self, seed: u64, i: u64) -> Vec3 {
-        let pick = unit_interval(splitmix64_at(seed, 3 * i)) * self.area();
-        let t = self
-            .cumulative_area
-            .partition_point(|&c| c <= pick)
-            .min(self.corners.len() - 1);
-        let [a, b, c] = self.corners[t];
+        // Lemire's multiply-shift maps 64 random bits onto a column without division.
+        let col =
+            ((splitmix64_at(seed, 4 * i) as u128 * self.columns.len() as u128) >> 64) as usize;
+        let column = &self.columns[col];
+        let tri = if unit_interval(splitmix64_at(seed, 4 * i + 1)) < column.keep {
+            column
+        } else {
+            &self.columns[column.alias as usize]
+        };
+        let [a, b, c] = tri.corners.map(Vec3::as_dvec3);
         // Square-root warp of the unit square onto the triangle (Osada et al. 2002): uniform
         // in area without rejection.
-        let s = unit_interval(splitmix64_at(seed, 3 * i + 1)).sqrt();
-        let r = unit_interval(splitmix64_at(seed, 3 * i + 2));
+        let s = unit_interval(splitmix64_at(seed, 4 * i + 2)).sqrt();
+        let r = unit_interval(splitmix64_at(seed, 4 * i + 3));
         let p = a * (1.0 - s) + b * (s * (1.0 - r)) + c * (s * r);
         p.as_vec3()
+    }
+}
+
+/// Vose's alias construction: pair every under-full column with an over-full one, which
+/// gives it the overflow. Deterministic (the work lists are processed in index order).
+fn fill_aliases(columns: &mut [Column]) {
+    let (mut small, mut large): (Vec<u32>, Vec<u32>) =
+        (0..columns.len() as u32).partition(|&i| columns[i as usize].keep < 1.0);
+    while let (Some(&s), Some(&l)) = (small.last(), large.last()) {
+        small.pop();
+        columns[s as usize].alias = l;
+        let l_keep = (columns[l as usize].keep + columns[s as usize].keep) - 1.0;
+        columns[l as usize].keep = l_keep;
+        if l_keep < 1.0 {
+            large.pop();
+            small.push(l);
+        }
+    }
+    // What is left is full up to rounding.
+    for i in small.into_iter().chain(large) {
+        columns[i as usize].keep = 1.0;
     }
 }
 
@@ -179,14 +226,12 @@ mod tests {
     use crate::compare::shapes;
 
     #[test]
-    fn ordered_bits_round_trip_and_order() {
+    fn ordered_bits_follow_numeric_order() {
         let xs = [-3.5f32, -1e-30, -0.0, 0.0, 1e-30, 2.0, f32::MAX];
         for w in xs.windows(2) {
             assert!(ordered_bits(w[0]) <= ordered_bits(w[1]), "{w:?}");
         }
-        for x in xs {
-            assert_eq!(from_ordered_bits(ordered_bits(x)), x + 0.0);
-        }
+        assert_eq!(ordered_bits(-0.0), ordered_bits(0.0));
     }
 
     #[test]
