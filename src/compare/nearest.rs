@@ -271,12 +271,18 @@ impl NearestIndex {
     }
 
     fn scan_leaf(&self, lo: usize, hi: usize, q: [f64; 3], best: &mut (usize, f64)) {
+        // Two passes: all squared distances first (a branch-free loop the compiler
+        // vectorises), then the minimum.
         let [xs, ys, zs] = &self.coords;
-        for i in lo..hi {
-            let (dx, dy, dz) = (q[0] - xs[i], q[1] - ys[i], q[2] - zs[i]);
-            let d2 = dx * dx + dy * dy + dz * dz;
-            if d2 < best.1 {
-                *best = (i, d2);
+        let (xs, ys, zs) = (&xs[lo..hi], &ys[lo..hi], &zs[lo..hi]);
+        let mut d2 = [f64::INFINITY; LEAF];
+        for (j, d) in d2.iter_mut().enumerate().take(hi - lo) {
+            let (dx, dy, dz) = (q[0] - xs[j], q[1] - ys[j], q[2] - zs[j]);
+            *d = dx * dx + dy * dy + dz * dz;
+        }
+        for (j, &d) in d2.iter().enumerate() {
+            if d < best.1 {
+                *best = (lo + j, d);
             }
         }
     }
