@@ -106,16 +106,18 @@ pub fn compare_point_sets(
     point_metrics(&pred_to_gt, &gt_to_pred, threshold).ok_or(NearestError::EmptyTargets)
 }
 
-/// (pred→GT, GT→pred) distances; the two trees are built and queried in parallel.
+/// (pred→GT, GT→pred) distances. Both trees are needed anyway, so each set is queried in the
+/// other tree's (spatially coherent) order; builds and queries run in parallel.
 pub fn directional_distances(
     pred: &[Vec3],
     gt: &[Vec3],
 ) -> Result<(Vec<f64>, Vec<f64>), NearestError> {
-    let (pred_to_gt, gt_to_pred) = rayon::join(
-        || NearestIndex::new(gt)?.distances(pred),
-        || NearestIndex::new(pred)?.distances(gt),
-    );
-    Ok((pred_to_gt?, gt_to_pred?))
+    let (gt_index, pred_index) = rayon::join(|| NearestIndex::new(gt), || NearestIndex::new(pred));
+    let (gt_index, pred_index) = (gt_index?, pred_index?);
+    Ok(rayon::join(
+        || gt_index.distances_from(&pred_index),
+        || pred_index.distances_from(&gt_index),
+    ))
 }
 
 /// Samples `n` points on each surface with the *same* `seed` and compares them. Using one seed
