@@ -18,8 +18,8 @@
 //! N points on area A the mean nearest-neighbour distance between the two sets is about
 //! `0.5 * sqrt(A / N)` (the 2D Poisson nearest-neighbour law). For the unit sphere at
 //! N = 100k that is 0.0056 per direction, which `tests::noise_floor_unit_sphere` measures
-//! (measured: accuracy 0.005612, completeness 0.005591, CD 0.005602 with seeds 1 vs 2); for
-//! the unit cube (A = 6) it is 0.0039 (measured CD 0.003874). Differences in CD
+//! (measured: accuracy 0.005607, completeness 0.005603, CD 0.005605 with seeds 1 vs 2); for
+//! the unit cube (A = 6) it is 0.0039 (measured CD 0.003878). Differences in CD
 //! below that floor are sampling noise, not geometry. Comparing an asset with itself uses the
 //! same seed on both sides, so the floor does not apply there (CD = 0 exactly).
 
@@ -78,7 +78,12 @@ fn canonical(c: [Vec3; 3]) -> Option<Canonical> {
         return None;
     }
     let mut keyed = c.map(|v| (corner_key(v), v));
-    keyed.sort_unstable_by_key(|k| k.0);
+    // A three-element sorting network: cheaper than a general sort call per triangle.
+    for (i, j) in [(0, 1), (1, 2), (0, 1)] {
+        if keyed[j].0 < keyed[i].0 {
+            keyed.swap(i, j);
+        }
+    }
     let corners = keyed.map(|k| k.1);
     let [a, b, c] = corners.map(Vec3::as_dvec3);
     let area = 0.5 * (b - a).cross(c - a).length();
@@ -91,12 +96,15 @@ fn canonical(c: [Vec3; 3]) -> Option<Canonical> {
 }
 
 /// Hash of a canonical triangle: orders triangles independently of the mesh's face order
-/// while sorting only 16-byte (hash, index) pairs.
+/// while sorting only 16-byte (hash, index) pairs. Multiply-xor per word and one SplitMix64
+/// finish: only the order matters, and ties are broken by the full key anyway.
 fn triangle_hash(key: &[CornerKey; 3]) -> u64 {
-    key.as_flattened().chunks(2).fold(GOLDEN_GAMMA, |h, w| {
-        let word = (w[0] as u64) << 32 | w.get(1).copied().unwrap_or(0) as u64;
-        mix64(h ^ word)
-    })
+    let h = key.as_flattened().iter().fold(GOLDEN_GAMMA, |h, &w| {
+        (h ^ w as u64)
+            .wrapping_mul(0x9FB2_1C65_1E98_DF25)
+            .rotate_left(29)
+    });
+    mix64(h)
 }
 
 /// The sampleable triangles of `mesh` in canonical order: by hash, ties by the corner
@@ -106,14 +114,40 @@ fn canonical_triangles(mesh: &TriMesh) -> (Vec<Canonical>, Vec<u32>) {
         .into_par_iter()
         .filter_map(|i| canonical(mesh.corners(i)?))
         .collect();
-    let mut order: Vec<(u64, u32)> = tris
-        .iter()
-        .enumerate()
-        .map(|(i, t)| (t.hash, i as u32))
-        .collect();
-    let key = |i: u32| tris[i as usize].corners.map(corner_key);
-    order.par_sort_unstable_by(|a, b| a.0.cmp(&b.0).then_with(|| key(a.1).cmp(&key(b.1))));
-    (tris, order.into_iter().map(|(_, i)| i).collect())
+    let order = sort_by_hash_then_key(&tris);
+    (tris, order)
+}
+
+/// Indices of `tris` sorted by (hash, corner key): a counting sort on the top hash bits
+/// (about one bucket per triangle, so buckets hold one or two entries), then a comparison
+/// sort inside each bucket. The same order as a full comparison sort, several times cheaper.
+fn sort_by_hash_then_key(tris: &[Canonical]) -> Vec<u32> {
+    let bits = tris.len().next_power_of_two().trailing_zeros().clamp(1, 24);
+    let bucket = |t: &Canonical| (t.hash >> (64 - bits)) as usize;
+    let mut starts = vec![0usize; (1 << bits) + 1];
+    for t in tris {
+        starts[bucket(t) + 1] += 1;
+    }
+    for b in 1..starts.len() {
+        starts[b] += starts[b - 1];
+    }
+    let mut next = starts.clone();
+    let mut order = vec![0u32; tris.len()];
+    for (i, t) in tris.iter().enumerate() {
+        let b = bucket(t);
+        order[next[b]] = i as u32;
+        next[b] += 1;
+    }
+    let key = |i: u32| {
+        let t = &tris[i as usize];
+        (t.hash, t.corners.map(corner_key))
+    };
+    for w in starts.windows(2) {
+        if w[1] - w[0] > 1 {
+            order[w[0]..w[1]].sort_unstable_by_key(|&i| key(i));
+        }
+    }
+    order
 }
 
 /// One column of the alias table, with the triangle it stands for (one cache line per draw).
