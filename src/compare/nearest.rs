@@ -6,7 +6,7 @@
 //! search is used anywhere.
 //!
 //! Speed comes from how the work is organised more than from the tree itself:
-//! * a median-split kd-tree over the targets with 16-point leaves whose nodes store the
+//! * a median-split kd-tree over the targets with 32-point leaves whose nodes store the
 //!   *tight* bounding box of their points (no split planes; the node shape is implied by the
 //!   split position). Sampled surfaces are thin, and the distance to a tight box is a much
 //!   better lower bound than the distance to a kd cell, so fewer leaves are opened;
@@ -19,7 +19,7 @@
 //!   most siblings are rejected by one box test, instead of a descent from the root;
 //! * coherent chunks of queries are spread over rayon's threads.
 //!
-//! Measured on the 100k-vs-100k sphere benchmark (one thread, CPU time): ~36 ms per 100k
+//! Measured on the 100k-vs-100k sphere benchmark (one thread, CPU time): ~31 ms per 100k
 //! queries, against ~48 ms for kiddo 6's exact `nearest_one` on the same points in sampling
 //! order.
 //!
@@ -35,7 +35,7 @@ use rayon::prelude::*;
 use std::fmt;
 
 /// Leaves hold at most this many points.
-const LEAF: usize = 16;
+const LEAF: usize = 32;
 /// Queries per rayon task: large enough that the warm-start chain stays long.
 const CHUNK: usize = 2048;
 
