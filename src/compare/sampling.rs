@@ -138,13 +138,16 @@ fn sort_by_hash_then_key(tris: &[Canonical]) -> Vec<u32> {
         order[next[b]] = i as u32;
         next[b] += 1;
     }
-    let key = |i: u32| {
-        let t = &tris[i as usize];
-        (t.hash, t.corners.map(corner_key))
+    // The corner keys are only computed for the (rare) equal full hashes.
+    let cmp = |a: &u32, b: &u32| {
+        let (ta, tb) = (&tris[*a as usize], &tris[*b as usize]);
+        ta.hash
+            .cmp(&tb.hash)
+            .then_with(|| ta.corners.map(corner_key).cmp(&tb.corners.map(corner_key)))
     };
     for w in starts.windows(2) {
         if w[1] - w[0] > 1 {
-            order[w[0]..w[1]].sort_unstable_by_key(|&i| key(i));
+            order[w[0]..w[1]].sort_unstable_by(cmp);
         }
     }
     order
