@@ -19,7 +19,9 @@
 //!   mean_x(min d²) + mean_y(min d²), the sum of the two directional means").
 //! * `precision` = fraction of predicted points with distance `< threshold` to the GT,
 //!   `recall` = the same for GT points, `fscore` = 2PR/(P+R), defined as 0 when P + R = 0.
-//!   The comparison is strict, as in FreeArt3D and the peer (`d < tau`).
+//!   The comparison is strict, as in the peer (`d < tau`) and the NeuralRecon-style
+//!   evaluation code FreeArt3D's `neucon_eval_utils` comes from (not re-checked in
+//!   FreeArt3D's own file).
 
 use crate::compare::nearest::{NearestError, NearestIndex};
 use crate::compare::sampling::SurfaceSampler;

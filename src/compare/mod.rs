@@ -20,7 +20,13 @@
 //! Files: [`sampling`] (surface points), [`nearest`] (exact nearest-neighbour distances),
 //! [`chamfer`] (CD / F-score from those distances), [`joint_error`] (axis, pivot, range, type),
 //! [`hungarian`] (optimal part/joint matching), [`normalize`] (normalising similarities and
-//! rigid ICP alignment).
+//! rigid ICP alignment), [`shapes`] (analytic test surfaces for tests and benches).
+//!
+//! Typical use (the URDF layer supplies posed meshes and joints in one frame):
+//! `let s = Similarity::from_gt_bbox(&gt)?;` then
+//! `compare_surfaces(&s.mesh(&pred), &s.mesh(&gt), 100_000, seed, 0.05)` and
+//! `joint_errors(&s.joint(&pred_joint), &s.joint(&gt_joint))`, with [`assign`] pairing parts or
+//! joints first when there are several.
 
 pub mod chamfer;
 pub mod hungarian;

@@ -7,10 +7,14 @@
 //! * the random numbers come from a counter-based SplitMix64 stream: point `i` uses draws
 //!   `4i` .. `4i+3` of the stream for `seed` (alias-table column, alias coin, two barycentric
 //!   coordinates), so the result does not depend on how rayon splits the work;
-//! * the triangles are put in a canonical order first (corners sorted, then triangles sorted by
-//!   their corner coordinates), so the points depend only on the *set of triangles*: reordering
-//!   faces, rotating a face's corners, flipping its winding or re-indexing / welding vertices
-//!   gives bit-identical points;
+//! * the triangles are put in a canonical order first (each triangle's corners sorted, then
+//!   the triangles sorted by a hash of their coordinates, ties by the coordinates), so the
+//!   points depend only on the *set of triangles*: reordering faces, rotating a face's
+//!   corners, flipping its winding or re-indexing / welding vertices gives bit-identical
+//!   points. Triangles are then drawn with a Walker/Vose alias table, O(1) per point. The
+//!   canonical order costs about 10 ms per 100k triangles; a consequence is that two
+//!   *different* meshes are sampled independently even when they share most triangles, so
+//!   their CD includes the noise floor below (as the papers' pipelines do);
 //! * triangles with an out-of-range index, a non-finite corner or zero area are skipped, since
 //!   they have no surface to sample.
 //!
