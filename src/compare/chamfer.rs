@@ -10,7 +10,7 @@
 //!   NeuralRecon evaluation lineage and of our scipy peer (`CD = (mean(d_ab) + mean(d_ba)) / 2`).
 //!   Sketch2Arti does not define the aggregation: its §7 says only "CD is computed by sampling
 //!   100k surface points, and F-Score is evaluated with a threshold of 0.05" and "Following
-//!   [FreeArt3D] ... All metrics are computed for each joint state and averaged across states",
+//!   \[FreeArt3D\] ... All metrics are computed for each joint state and averaged across states",
 //!   citing Fan et al. 2017 for CD. Since it follows FreeArt3D, whose code keeps two unsquared
 //!   means, the mean of the two is the reading that keeps the paper's units; report `accuracy`
 //!   and `completeness` alongside when quoting it.

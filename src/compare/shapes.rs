@@ -49,12 +49,12 @@ pub fn uv_sphere(radius: f32, stacks: u32, slices: u32) -> TriMesh {
     }
 }
 
-/// The unit square [0,1]² at height `z`, normal +z, as two triangles.
+/// The unit square `[0,1]²` at height `z`, normal +z, as two triangles.
 pub fn unit_square_plate(z: f32) -> TriMesh {
     subdivided_square_plate(z, 1)
 }
 
-/// The unit square [0,1]² at height `z` as a `k`×`k` grid (2k² triangles).
+/// The unit square `[0,1]²` at height `z` as a `k`×`k` grid (2k² triangles).
 pub fn subdivided_square_plate(z: f32, k: u32) -> TriMesh {
     grid_face(k, |u, v| Vec3::new(u, v, z))
 }
