@@ -5,6 +5,7 @@
 
 pub mod checks;
 pub mod cli;
+pub mod compare;
 pub mod export;
 pub mod fsutil;
 pub mod mesh;
