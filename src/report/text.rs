@@ -70,6 +70,9 @@ pub fn render(
             }
         }
     }
+    if let Some(sweep) = &report.sweep {
+        out.push_str(&sweep_table(sweep, style));
+    }
     for d in &report.diagnostics {
         out.push_str(&diagnostic(d, style, source_line));
     }
@@ -125,4 +128,62 @@ pub fn summary(reports: &[AssetReport]) -> String {
         count(Status::Fail),
         count(Status::Error)
     )
+}
+
+fn status_text(s: crate::sweep::Status) -> &'static str {
+    use crate::sweep::Status::*;
+    match s {
+        Ok => "ok",
+        LimitPastContact => "limit-past-contact",
+        FreePastLimit => "free-past-limit",
+        BlockedAtReference => "blocked-at-reference",
+        NotSwept => "not-swept",
+    }
+}
+
+fn range(r: Option<[f64; 2]>) -> String {
+    r.map(|[a, b]| format!("[{a:.4}, {b:.4}]"))
+        .unwrap_or_else(|| "-".into())
+}
+
+/// One line per swept joint: declared range, free range, status each way.
+pub fn sweep_table(sweep: &crate::sweep::SweepReport, style: Style) -> String {
+    let mut out = String::new();
+    let setup = &sweep.sweep_setup;
+    let _ = writeln!(
+        out,
+        "  sweep: tolerance {:.3e}, {} rest contact(s), {:.1} ms",
+        setup.tolerance,
+        sweep.rest_contacts.len(),
+        setup.time_ms
+    );
+    if sweep.sweeps.is_empty() {
+        return out;
+    }
+    let _ = writeln!(
+        out,
+        "    {:<28} {:<10} {:<22} {:<22} {:<20} lower",
+        "joint", "type", "declared", "free", "upper"
+    );
+    for s in &sweep.sweeps {
+        let paint = |st: crate::sweep::Status| {
+            let t = status_text(st);
+            match st {
+                crate::sweep::Status::LimitPastContact
+                | crate::sweep::Status::BlockedAtReference => style.paint("31", t),
+                _ => t.to_string(),
+            }
+        };
+        let _ = writeln!(
+            out,
+            "    {:<28} {:<10} {:<22} {:<22} {:<20} {}",
+            s.joint,
+            s.kind,
+            range(s.declared),
+            range(s.free),
+            paint(s.status.upper),
+            paint(s.status.lower)
+        );
+    }
+    out
 }
