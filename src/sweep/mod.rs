@@ -376,6 +376,9 @@ enum PairTest {
     Plain(usize, usize),
     /// A rest pair: the eroded copy of `.0` against `.1`.
     Eroded(usize, usize),
+    /// A rest pair whose overlap cannot be measured: only `.1`'s triangles away
+    /// from the rest contact, tested exactly against the plain `.0`.
+    AwayFromRest(usize, usize),
     /// A rest pair no erosion separates: some vertex deeper than at rest by more
     /// than the tolerance (depths in the rest contact `.2`), or the rest of `.1`
     /// crossed exactly.
@@ -385,7 +388,10 @@ enum PairTest {
 impl PairTest {
     fn links(self) -> (usize, usize) {
         match self {
-            PairTest::Plain(a, b) | PairTest::Eroded(a, b) | PairTest::Depth(a, b, _) => (a, b),
+            PairTest::Plain(a, b)
+            | PairTest::Eroded(a, b)
+            | PairTest::AwayFromRest(a, b)
+            | PairTest::Depth(a, b, _) => (a, b),
         }
     }
 }
@@ -564,8 +570,11 @@ impl JointContext<'_> {
                     Some(rc) if rc.erosion.is_some() => {
                         Some(PairTest::Eroded(rc.index.0, rc.index.1))
                     }
-                    Some(rc) => rc.rest_depths.as_ref().map(|_| {
-                        PairTest::Depth(rc.index.0, rc.index.1, self.rest_index[&key(a, b)])
+                    Some(rc) => Some(match rc.rest_depths {
+                        Some(_) => {
+                            PairTest::Depth(rc.index.0, rc.index.1, self.rest_index[&key(a, b)])
+                        }
+                        None => PairTest::AwayFromRest(rc.index.0, rc.index.1),
                     }),
                 },
             )
@@ -718,6 +727,11 @@ impl JointContext<'_> {
                         (b, Variant::OtherPartFor(a)),
                     )
                 }
+                PairTest::AwayFromRest(a, b) => test(
+                    self.world,
+                    (a, Variant::Plain),
+                    (b, Variant::OtherPartFor(a)),
+                ),
                 PairTest::Depth(a, b, r) => {
                     let tol = self.tol_w;
                     test(
@@ -750,7 +764,7 @@ impl JointContext<'_> {
             PairTest::Plain(..) => self
                 .world
                 .contact_point(a, Variant::Plain, b, Variant::Plain),
-            PairTest::Depth(..) => self
+            PairTest::Depth(..) | PairTest::AwayFromRest(..) => self
                 .world
                 .contact_point(a, Variant::Plain, b, Variant::OtherPartFor(a))
                 .or_else(|| {

@@ -32,7 +32,8 @@ pub struct RestContact {
     /// whose pair then cannot be tracked (`tracked: false`).
     #[serde(skip)]
     pub rest_depths: Option<Vec<f32>>,
-    /// Whether the sweep can tell when this overlap grows.
+    /// Whether the sweep can tell when this overlap grows. When it cannot, only
+    /// the other link's triangles away from the rest contact are tested.
     pub tracked: bool,
 }
 
