@@ -1,9 +1,9 @@
 //! One asset from path to report: load, diagnose, (sweep), report.
 
 use crate::checks;
-use crate::sweep::{self, SweepOptions};
 use crate::model::{Asset, LoadOptions};
 use crate::report::{AssetReport, Gate, Timing};
+use crate::sweep::{self, SweepOptions};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -30,7 +30,10 @@ pub fn check_file(path: &Path, options: &CheckOptions) -> AssetReport {
     let t_load = t0.elapsed();
     let mut diagnostics = checks::run_all(&asset);
     let t_checks = t0.elapsed() - t_load;
-    let sweep = options.sweep.as_ref().and_then(|o| sweep::sweep_asset(&asset, o));
+    let sweep = options
+        .sweep
+        .as_ref()
+        .and_then(|o| sweep::sweep_asset(&asset, o));
     if let Some(s) = &sweep {
         diagnostics.extend(sweep::rules::diagnostics(&asset, s));
     }

@@ -206,6 +206,18 @@ pub(crate) mod helpers {
         }
     }
 
+    /// Whether the link is the child of a non-fixed joint: the body a joint drives.
+    /// A link welded to its parent by a fixed joint is lumped into the parent's body
+    /// by simulators (MuJoCo fuses it; Featherstone solvers only use the composite),
+    /// so its own inertia tensor never has to be invertible.
+    pub fn is_jointed_link(asset: &Asset, link: usize) -> bool {
+        asset
+            .kinematics
+            .as_ref()
+            .and_then(|k| k.parent_joint[link].and_then(|ji| k.joints[ji].as_ref()))
+            .is_some_and(|j| j.kind != JointType::Fixed)
+    }
+
     /// Whether a non-fixed joint lies between the link and its root.
     pub fn is_moving_link(asset: &Asset, link: usize) -> bool {
         let Some(kin) = &asset.kinematics else {

@@ -37,7 +37,11 @@ pub struct SweepOptions {
 
 impl Default for SweepOptions {
     fn default() -> Self {
-        SweepOptions { tolerance: None, step: None, max_samples: 200_000 }
+        SweepOptions {
+            tolerance: None,
+            step: None,
+            max_samples: 200_000,
+        }
     }
 }
 
@@ -160,22 +164,59 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
         if j.kind == JointType::Fixed {
             continue;
         }
-        let mut ctx = JointContext { world: &mut world, kin, reference: &reference, rest: &rest_contacts, rest_index: &rest_index, tol_w, step_w, options };
+        let mut ctx = JointContext {
+            world: &mut world,
+            kin,
+            reference: &reference,
+            rest: &rest_contacts,
+            rest_index: &rest_index,
+            tol_w,
+            step_w,
+            options,
+        };
         sweeps.push(ctx.sweep(ji, j));
     }
     let names = |f: &dyn Fn(&world::LinkShape) -> bool| -> Vec<String> {
-        world.shapes.iter().enumerate().filter(|(_, s)| s.as_ref().is_some_and(f)).map(|(i, _)| kin.link_names[i].clone()).collect()
+        world
+            .shapes
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.as_ref().is_some_and(f))
+            .map(|(i, _)| kin.link_names[i].clone())
+            .collect()
     };
     let sweep_setup = SweepSetup {
         tolerance,
         diagonal,
-        reference: kin.order.iter().filter_map(|&ji| kin.joints[ji].as_ref().filter(|j| j.kind != JointType::Fixed).map(|j| (j.name.clone(), reference[ji]))).collect(),
-        clamped: clamped.iter().map(|&ji| kin.joints[ji].as_ref().map(|j| j.name.clone()).unwrap_or_default()).collect(),
+        reference: kin
+            .order
+            .iter()
+            .filter_map(|&ji| {
+                kin.joints[ji]
+                    .as_ref()
+                    .filter(|j| j.kind != JointType::Fixed)
+                    .map(|j| (j.name.clone(), reference[ji]))
+            })
+            .collect(),
+        clamped: clamped
+            .iter()
+            .map(|&ji| {
+                kin.joints[ji]
+                    .as_ref()
+                    .map(|j| j.name.clone())
+                    .unwrap_or_default()
+            })
+            .collect(),
         visual_geometry: names(&|s| s.from_visual),
         open_meshes: names(&|s| !s.closed),
         time_ms: t0.elapsed().as_secs_f64() * 1e3,
     };
-    Some(SweepReport { sweep_setup, rest_contacts, copies, sweeps })
+    Some(SweepReport {
+        sweep_setup,
+        rest_contacts,
+        copies,
+        sweeps,
+    })
 }
 
 fn key(a: usize, b: usize) -> (usize, usize) {
@@ -221,14 +262,21 @@ fn rigid_groups(kin: &Kinematics) -> Vec<usize> {
     (0..group.len()).map(|i| find(&mut group, i)).collect()
 }
 
-fn find_rest_contacts(world: &mut World, kin: &Kinematics, rigid: &[usize], tol_w: f32) -> Vec<RestContact> {
+fn find_rest_contacts(
+    world: &mut World,
+    kin: &Kinematics,
+    rigid: &[usize],
+    tol_w: f32,
+) -> Vec<RestContact> {
     let touching: HashSet<(usize, usize)> = world
         .intersecting()
         .into_iter()
         .filter(|((_, va), (_, vb))| *va == Variant::Plain && *vb == Variant::Plain)
         .map(|((a, _), (b, _))| key(a, b))
         .collect();
-    let links: Vec<usize> = (0..kin.link_names.len()).filter(|&l| world.has_shape(l)).collect();
+    let links: Vec<usize> = (0..kin.link_names.len())
+        .filter(|&l| world.has_shape(l))
+        .collect();
     let depth = |mut l: usize| {
         let mut d = 0;
         while let Some(j) = kin.parent_joint[l].and_then(|j| kin.joints[j].as_ref()) {
@@ -251,7 +299,11 @@ fn find_rest_contacts(world: &mut World, kin: &Kinematics, rigid: &[usize], tol_
                 continue;
             }
             // Erode the deeper link: usually the moving part resting against its body.
-            let (x, y) = if depth(a) > depth(b) || (depth(a) == depth(b) && a > b) { (a, b) } else { (b, a) };
+            let (x, y) = if depth(a) > depth(b) || (depth(a) == depth(b) && a > b) {
+                (a, b)
+            } else {
+                (b, a)
+            };
             let mut rc = rest::measure(world, x, y, tol_w, contained);
             if contained {
                 rc.overlap = None;
@@ -277,14 +329,25 @@ fn find_copies(world: &World, rest: &[RestContact], tol_w: f32) -> Vec<CopyFindi
         let (kind, reason) = match (cov[0] >= copy, cov[1] >= copy) {
             (true, true) => ("fused", "both links hold the same geometry".to_string()),
             (true, false) => ("ghost", format!("`{}` holds a copy of it", r.links[1])),
-            (false, true) => ("fused", format!("its mesh also carries `{}`'s geometry", r.links[1])),
+            (false, true) => (
+                "fused",
+                format!("its mesh also carries `{}`'s geometry", r.links[1]),
+            ),
             (false, false) if r.kind == "inseparable" => (
                 "fused",
-                format!("their overlap at rest is too deep to separate (eroding it by {:.0}% of its size is not enough)", rest::MAX_EROSION * 100.0),
+                format!(
+                    "their overlap at rest is too deep to separate (eroding it by {:.0}% of its size is not enough)",
+                    rest::MAX_EROSION * 100.0
+                ),
             ),
             _ => continue,
         };
-        out.push(CopyFinding { links: r.links.clone(), kind, coverage: cov, reason });
+        out.push(CopyFinding {
+            links: r.links.clone(),
+            kind,
+            coverage: cov,
+            reason,
+        });
     }
     out
 }
@@ -333,10 +396,19 @@ impl JointContext<'_> {
             reference: self.reference[ji],
             free: None,
             searched: None,
-            first_contact: Directions { upper: None, lower: None },
-            status: Directions { upper: Status::NotSwept, lower: Status::NotSwept },
+            first_contact: Directions {
+                upper: None,
+                lower: None,
+            },
+            status: Directions {
+                upper: Status::NotSwept,
+                lower: Status::NotSwept,
+            },
             reason: None,
-            moving_links: moving.iter().map(|&l| self.kin.link_names[l].clone()).collect(),
+            moving_links: moving
+                .iter()
+                .map(|&l| self.kin.link_names[l].clone())
+                .collect(),
             tolerance_q: 0.0,
             pairs: 0,
             samples: 0,
@@ -358,7 +430,11 @@ impl JointContext<'_> {
         let reach = self.reach(j, &moving, &axis_w);
         let rotational = j.kind.is_rotational();
         // Joint travel that moves the farthest surface point by one world unit.
-        let per_unit = if rotational { 1.0 / reach.max(1e-9) } else { 1.0 / self.world.scale };
+        let per_unit = if rotational {
+            1.0 / reach.max(1e-9)
+        } else {
+            1.0 / self.world.scale
+        };
         out.tolerance_q = self.tol_w as f64 * per_unit;
         let r = self.reference[ji];
         let (limits, ends) = self.search_ranges(j, r, &moving);
@@ -373,7 +449,11 @@ impl JointContext<'_> {
             }
             match self.first_contact(ji, &pairs, r, end, per_unit) {
                 None => {
-                    status[d] = if (end - limit).abs() > out.tolerance_q { Status::FreePastLimit } else { Status::Ok };
+                    status[d] = if (end - limit).abs() > out.tolerance_q {
+                        Status::FreePastLimit
+                    } else {
+                        Status::Ok
+                    };
                 }
                 Some((q, hit)) => {
                     free[d] = q;
@@ -394,8 +474,14 @@ impl JointContext<'_> {
         }
         let [lower_c, upper_c] = contacts;
         out.free = Some(free);
-        out.first_contact = Directions { upper: upper_c, lower: lower_c };
-        out.status = Directions { upper: status[1], lower: status[0] };
+        out.first_contact = Directions {
+            upper: upper_c,
+            lower: lower_c,
+        };
+        out.status = Directions {
+            upper: status[1],
+            lower: status[0],
+        };
         out.samples = self.world.pose_queries - q0;
         out.pair_tests = self.world.pair_tests - t0_tests;
         out.time_ms = t0.elapsed().as_secs_f64() * 1e3;
@@ -407,7 +493,10 @@ impl JointContext<'_> {
             return Some("mimic follower: it moves with its leader's sweep".into());
         }
         if !j.kind.is_single_dof() {
-            return Some(format!("{} joints have no single range to sweep", j.kind.name()));
+            return Some(format!(
+                "{} joints have no single range to sweep",
+                j.kind.name()
+            ));
         }
         if j.axis.is_none() {
             return Some("zero or non-finite axis".into());
@@ -420,7 +509,9 @@ impl JointContext<'_> {
 
     /// Every pair whose relative pose changes when joint `ji` moves.
     fn pairs(&self, ji: usize, moving: &[usize]) -> Vec<PairTest> {
-        let shaped: Vec<usize> = (0..self.kin.link_names.len()).filter(|&l| self.world.has_shape(l)).collect();
+        let shaped: Vec<usize> = (0..self.kin.link_names.len())
+            .filter(|&l| self.world.has_shape(l))
+            .collect();
         let is_moving: HashSet<usize> = moving.iter().copied().collect();
         let mut candidates: Vec<(usize, usize)> = Vec::new();
         for &m in moving.iter().filter(|m| self.world.has_shape(**m)) {
@@ -436,10 +527,16 @@ impl JointContext<'_> {
             self.kin.link_poses(&q)
         };
         let rest = self.kin.link_poses(self.reference);
-        let inner: Vec<usize> = moving.iter().copied().filter(|m| self.world.has_shape(*m)).collect();
+        let inner: Vec<usize> = moving
+            .iter()
+            .copied()
+            .filter(|m| self.world.has_shape(*m))
+            .collect();
         for (i, &a) in inner.iter().enumerate() {
             for &b in &inner[i + 1..] {
-                if let (Some(ra), Some(rb), Some(pa), Some(pb)) = (rest[a], rest[b], probe[a], probe[b]) {
+                if let (Some(ra), Some(rb), Some(pa), Some(pb)) =
+                    (rest[a], rest[b], probe[a], probe[b])
+                {
                     let before = ra.inverse() * rb;
                     let after = pa.inverse() * pb;
                     if !affine_close(&before, &after) {
@@ -450,12 +547,16 @@ impl JointContext<'_> {
         }
         candidates
             .into_iter()
-            .filter_map(|(a, b)| match self.rest_index.get(&key(a, b)).map(|&i| &self.rest[i]) {
-                None => Some(PairTest::Plain(a, b)),
-                Some(rc) if rc.erosion.is_some() => Some(PairTest::Eroded(rc.index.0, rc.index.1)),
-                // Inseparable at rest: growth cannot be measured; reported with the rest contacts.
-                Some(_) => None,
-            })
+            .filter_map(
+                |(a, b)| match self.rest_index.get(&key(a, b)).map(|&i| &self.rest[i]) {
+                    None => Some(PairTest::Plain(a, b)),
+                    Some(rc) if rc.erosion.is_some() => {
+                        Some(PairTest::Eroded(rc.index.0, rc.index.1))
+                    }
+                    // Inseparable at rest: growth cannot be measured; reported with the rest contacts.
+                    Some(_) => None,
+                },
+            )
             .collect()
     }
 
@@ -463,7 +564,9 @@ impl JointContext<'_> {
         let poses = self.kin.link_poses(self.reference);
         let parent = poses[j.parent].unwrap_or(DAffine3::IDENTITY);
         let frame = parent * j.origin;
-        let axis = frame.transform_vector3(j.axis.unwrap_or(DVec3::X)).normalize_or_zero();
+        let axis = frame
+            .transform_vector3(j.axis.unwrap_or(DVec3::X))
+            .normalize_or_zero();
         (frame.translation * self.world.scale, axis)
     }
 
@@ -472,7 +575,9 @@ impl JointContext<'_> {
         let poses = self.kin.link_poses(self.reference);
         let mut r: f64 = 0.0;
         for &m in moving {
-            let (Some(s), Some(p)) = (&self.world.shapes[m], poses[m]) else { continue };
+            let (Some(s), Some(p)) = (&self.world.shapes[m], poses[m]) else {
+                continue;
+            };
             let p = DAffine3::from_mat3_translation(p.matrix3, p.translation * self.world.scale);
             for v in &s.vertices {
                 let w = p.transform_point3(v.as_dvec3()) - *origin;
@@ -489,7 +594,9 @@ impl JointContext<'_> {
         let turn = std::f64::consts::TAU;
         match (&j.kind, j.limits) {
             (JointType::Continuous, _) => ((r - turn, r + turn), (r - turn, r + turn)),
-            (JointType::Revolute, Some((lo, hi))) => ((lo, hi), ((r - turn).min(lo), (r + turn).max(hi))),
+            (JointType::Revolute, Some((lo, hi))) => {
+                ((lo, hi), ((r - turn).min(lo), (r + turn).max(hi)))
+            }
             (_, Some((lo, hi))) => {
                 let extra = (hi - lo) + self.extent(moving);
                 ((lo, hi), (lo - extra, hi + extra))
@@ -502,8 +609,14 @@ impl JointContext<'_> {
         let mut d: f64 = 0.0;
         for &m in moving {
             if let Some(s) = &self.world.shapes[m] {
-                let lo = s.vertices.iter().fold(glam::Vec3::splat(f32::INFINITY), |a, v| a.min(*v));
-                let hi = s.vertices.iter().fold(glam::Vec3::splat(f32::NEG_INFINITY), |a, v| a.max(*v));
+                let lo = s
+                    .vertices
+                    .iter()
+                    .fold(glam::Vec3::splat(f32::INFINITY), |a, v| a.min(*v));
+                let hi = s
+                    .vertices
+                    .iter()
+                    .fold(glam::Vec3::splat(f32::NEG_INFINITY), |a, v| a.max(*v));
                 d = d.max((hi - lo).length() as f64);
             }
         }
@@ -512,7 +625,14 @@ impl JointContext<'_> {
 
     /// The first colliding value between `from` (collision-free) and `to`, to
     /// [`RESOLUTION`], with the pair that collides there.
-    fn first_contact(&mut self, ji: usize, pairs: &[PairTest], from: f64, to: f64, per_unit: f64) -> Option<(f64, Hit)> {
+    fn first_contact(
+        &mut self,
+        ji: usize,
+        pairs: &[PairTest],
+        from: f64,
+        to: f64,
+        per_unit: f64,
+    ) -> Option<(f64, Hit)> {
         let dir = (to - from).signum();
         let mut q = self.reference.to_vec();
         let mut last_free = from;
@@ -522,7 +642,11 @@ impl JointContext<'_> {
         loop {
             let gap = self.gap(pairs);
             let advance = self.step_w.max(gap) * per_unit;
-            let next = if dir > 0.0 { (last_free + advance).min(to) } else { (last_free - advance).max(to) };
+            let next = if dir > 0.0 {
+                (last_free + advance).min(to)
+            } else {
+                (last_free - advance).max(to)
+            };
             q[ji] = next;
             self.world.set_configuration(&q);
             if let Some(hit) = self.colliding(pairs) {
@@ -536,7 +660,14 @@ impl JointContext<'_> {
         }
     }
 
-    fn bisect(&mut self, ji: usize, pairs: &[PairTest], mut free: f64, mut hit_q: f64, mut hit: Hit) -> (f64, Hit) {
+    fn bisect(
+        &mut self,
+        ji: usize,
+        pairs: &[PairTest],
+        mut free: f64,
+        mut hit_q: f64,
+        mut hit: Hit,
+    ) -> (f64, Hit) {
         let mut q = self.reference.to_vec();
         while (hit_q - free).abs() > RESOLUTION {
             let mid = 0.5 * (free + hit_q);
@@ -579,9 +710,12 @@ impl JointContext<'_> {
         for &p in pairs {
             let hit = match p {
                 PairTest::Plain(a, b) => {
-                    hits.contains(&((a, Variant::Plain), (b, Variant::Plain))) || self.world.contains(a, b)
+                    hits.contains(&((a, Variant::Plain), (b, Variant::Plain)))
+                        || self.world.contains(a, b)
                 }
-                PairTest::Eroded(a, b) => hits.contains(&((a, Variant::ErodedFor(b)), (b, Variant::Plain))),
+                PairTest::Eroded(a, b) => {
+                    hits.contains(&((a, Variant::ErodedFor(b)), (b, Variant::Plain)))
+                }
             };
             if hit {
                 return Some(Hit { test: p });
@@ -599,12 +733,26 @@ impl JointContext<'_> {
             PairTest::Plain(a, b) => (a, Variant::Plain, b),
             PairTest::Eroded(a, b) => (a, Variant::ErodedFor(b), b),
         };
-        let point = self.world.contact_point(a, variant, b).unwrap_or([f64::NAN; 3]);
+        let point = self
+            .world
+            .contact_point(a, variant, b)
+            .unwrap_or([f64::NAN; 3]);
         let (m, o) = if moving.contains(&a) { (a, b) } else { (b, a) };
-        Contact { q: q_hit, links: [self.kin.link_names[m].clone(), self.kin.link_names[o].clone()], point }
+        Contact {
+            q: q_hit,
+            links: [
+                self.kin.link_names[m].clone(),
+                self.kin.link_names[o].clone(),
+            ],
+            point,
+        }
     }
 }
 
 fn affine_close(a: &DAffine3, b: &DAffine3) -> bool {
-    (a.translation - b.translation).length() < 1e-9 && (a.matrix3 - b.matrix3).to_cols_array().iter().all(|v| v.abs() < 1e-9)
+    (a.translation - b.translation).length() < 1e-9
+        && (a.matrix3 - b.matrix3)
+            .to_cols_array()
+            .iter()
+            .all(|v| v.abs() < 1e-9)
 }

@@ -33,8 +33,17 @@ pub const MAX_EROSION: f64 = 0.1;
 
 /// Measures the rest overlap of `a` against `b` (both already posed at the
 /// reference) and installs the eroded copy used for the sweep.
-pub fn measure(world: &mut World, a: usize, b: usize, tolerance_world: f32, contained: bool) -> RestContact {
-    let names = [world.kin.link_names[a].clone(), world.kin.link_names[b].clone()];
+pub fn measure(
+    world: &mut World,
+    a: usize,
+    b: usize,
+    tolerance_world: f32,
+    contained: bool,
+) -> RestContact {
+    let names = [
+        world.kin.link_names[a].clone(),
+        world.kin.link_names[b].clone(),
+    ];
     let size = part_size(world, a);
     let max = (MAX_EROSION * size) as f32;
     let separated_at = |w: &mut World, depth: f32| -> bool {
@@ -64,7 +73,10 @@ pub fn measure(world: &mut World, a: usize, b: usize, tolerance_world: f32, cont
                     lo = mid;
                 }
             }
-            (Some(hi as f64 / world.scale), Some(s * (hi + tolerance_world)))
+            (
+                Some(hi as f64 / world.scale),
+                Some(s * (hi + tolerance_world)),
+            )
         }
     };
     world.drop_probe();
@@ -77,21 +89,40 @@ pub fn measure(world: &mut World, a: usize, b: usize, tolerance_world: f32, cont
     if let Some(e) = erosion {
         world.add_eroded(a, b, e);
     }
-    RestContact { links: names, overlap, kind, contained, index: (a, b), erosion }
+    RestContact {
+        links: names,
+        overlap,
+        kind,
+        contained,
+        index: (a, b),
+        erosion,
+    }
 }
 
 fn part_size(world: &World, link: usize) -> f64 {
-    let Some(s) = &world.shapes[link] else { return 0.0 };
-    let lo = s.vertices.iter().fold(glam::Vec3::splat(f32::INFINITY), |a, v| a.min(*v));
-    let hi = s.vertices.iter().fold(glam::Vec3::splat(f32::NEG_INFINITY), |a, v| a.max(*v));
+    let Some(s) = &world.shapes[link] else {
+        return 0.0;
+    };
+    let lo = s
+        .vertices
+        .iter()
+        .fold(glam::Vec3::splat(f32::INFINITY), |a, v| a.min(*v));
+    let hi = s
+        .vertices
+        .iter()
+        .fold(glam::Vec3::splat(f32::NEG_INFINITY), |a, v| a.max(*v));
     (hi - lo).length() as f64
 }
 
 /// Fraction (by area) of `a`'s surface lying within `tol` (world units) of `b`'s
 /// surface at the current poses, estimated on up to `samples` triangle centroids.
 pub fn coverage(world: &World, a: usize, b: usize, tol: f32, samples: usize) -> f64 {
-    let (Some(sa), Some(sb)) = (&world.shapes[a], &world.shapes[b]) else { return 0.0 };
-    let (Some(pa), Some(pb)) = (world.pose(a), world.pose(b)) else { return 0.0 };
+    let (Some(sa), Some(sb)) = (&world.shapes[a], &world.shapes[b]) else {
+        return 0.0;
+    };
+    let (Some(pa), Some(pb)) = (world.pose(a), world.pose(b)) else {
+        return 0.0;
+    };
     let stride = sa.triangles.len().div_ceil(samples.max(1)).max(1);
     let (mut near, mut total) = (0.0f64, 0.0f64);
     for t in sa.triangles.iter().step_by(stride) {

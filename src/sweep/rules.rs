@@ -74,7 +74,15 @@ pub static NOT_SWEPT: Rule = Rule {
     fix: "See the reason in the message; usually another diagnostic (J001, J006) names the cause.",
 };
 
-pub static ALL: &[&Rule] = &[&LIMIT_PAST_CONTACT, &BLOCKED_AT_REFERENCE, &GHOST_DUPLICATE, &FUSED_PART, &REST_OVERLAP, &FREE_PAST_LIMIT, &NOT_SWEPT];
+pub static ALL: &[&Rule] = &[
+    &LIMIT_PAST_CONTACT,
+    &BLOCKED_AT_REFERENCE,
+    &GHOST_DUPLICATE,
+    &FUSED_PART,
+    &REST_OVERLAP,
+    &FREE_PAST_LIMIT,
+    &NOT_SWEPT,
+];
 
 /// Fraction of a part's surface that must lie on the other link's surface to call
 /// it a copy (a door flush in its frame touches on well under a tenth of it).
@@ -83,10 +91,26 @@ pub const COPY_COVERAGE: f64 = 0.9;
 pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     let joint_span = |name: &str| {
-        asset.robot.as_ref().and_then(|r| r.joints.iter().find(|j| j.name == name)).map(|j| (j.span, j.limit.as_ref().map(|l| l.span)))
+        asset
+            .robot
+            .as_ref()
+            .and_then(|r| r.joints.iter().find(|j| j.name == name))
+            .map(|j| (j.span, j.limit.as_ref().map(|l| l.span)))
     };
-    let mut push = |rule: &'static Rule, subject: Subject, span: Option<crate::model::Span>, message: String, hint: Option<String>| {
-        out.push(Diagnostic { code: rule.code, name: rule.name, severity: rule.severity, message, subject, location: span.map(|s| asset.location(s)), hint });
+    let mut push = |rule: &'static Rule,
+                    subject: Subject,
+                    span: Option<crate::model::Span>,
+                    message: String,
+                    hint: Option<String>| {
+        out.push(Diagnostic {
+            code: rule.code,
+            name: rule.name,
+            severity: rule.severity,
+            message,
+            subject,
+            location: span.map(|s| asset.location(s)),
+            hint,
+        });
     };
     for s in &report.sweeps {
         let spans = joint_span(&s.joint);
@@ -94,27 +118,58 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
         let limit_span = spans.and_then(|s| s.1).or(joint_span);
         let subject = Subject::Joint(s.joint.clone());
         if s.status.upper == Status::NotSwept {
-            push(&NOT_SWEPT, subject, joint_span, format!("joint `{}` was not swept: {}", s.joint, s.reason.as_deref().unwrap_or("")), None);
+            push(
+                &NOT_SWEPT,
+                subject,
+                joint_span,
+                format!(
+                    "joint `{}` was not swept: {}",
+                    s.joint,
+                    s.reason.as_deref().unwrap_or("")
+                ),
+                None,
+            );
             continue;
         }
         for (dir, status, contact, declared) in [
-            ("upper", s.status.upper, &s.first_contact.upper, s.declared.map(|d| d[1])),
-            ("lower", s.status.lower, &s.first_contact.lower, s.declared.map(|d| d[0])),
+            (
+                "upper",
+                s.status.upper,
+                &s.first_contact.upper,
+                s.declared.map(|d| d[1]),
+            ),
+            (
+                "lower",
+                s.status.lower,
+                &s.first_contact.lower,
+                s.declared.map(|d| d[0]),
+            ),
         ] {
-            let declared_text = declared.map(|d| format!("{dir} limit {d}")).unwrap_or_else(|| format!("{dir} full turn"));
+            let declared_text = declared
+                .map(|d| format!("{dir} limit {d}"))
+                .unwrap_or_else(|| format!("{dir} full turn"));
             match (status, contact) {
                 (Status::LimitPastContact, Some(c)) => push(
                     &LIMIT_PAST_CONTACT,
                     subject.clone(),
                     limit_span,
-                    format!("joint `{}`: {declared_text} passes through geometry; `{}` first touches `{}` at q = {:.6} (point {:.4} {:.4} {:.4})", s.joint, c.links[0], c.links[1], c.q, c.point[0], c.point[1], c.point[2]),
-                    Some(format!("set the {dir} limit to about {:.6} (`articheck calibrate`)", c.q - (c.q - s.reference).signum() * s.tolerance_q)),
+                    format!(
+                        "joint `{}`: {declared_text} passes through geometry; `{}` first touches `{}` at q = {:.6} (point {:.4} {:.4} {:.4})",
+                        s.joint, c.links[0], c.links[1], c.q, c.point[0], c.point[1], c.point[2]
+                    ),
+                    Some(format!(
+                        "set the {dir} limit to about {:.6} (`articheck calibrate`)",
+                        c.q - (c.q - s.reference).signum() * s.tolerance_q
+                    )),
                 ),
                 (Status::BlockedAtReference, Some(c)) => push(
                     &BLOCKED_AT_REFERENCE,
                     subject.clone(),
                     limit_span,
-                    format!("joint `{}` cannot move towards its {declared_text}: `{}` hits `{}` right away (q = {:.6}, reference {})", s.joint, c.links[0], c.links[1], c.q, s.reference),
+                    format!(
+                        "joint `{}` cannot move towards its {declared_text}: `{}` hits `{}` right away (q = {:.6}, reference {})",
+                        s.joint, c.links[0], c.links[1], c.q, s.reference
+                    ),
                     Some("check the axis sign and the sign of the limits".to_string()),
                 ),
                 (Status::FreePastLimit, _) => push(
@@ -122,8 +177,14 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                     subject.clone(),
                     limit_span,
                     match contact {
-                        Some(c) => format!("joint `{}` could move past its {declared_text} up to q = {:.6}, where `{}` touches `{}`", s.joint, c.q, c.links[0], c.links[1]),
-                        None => format!("joint `{}` could move past its {declared_text} without touching anything", s.joint),
+                        Some(c) => format!(
+                            "joint `{}` could move past its {declared_text} up to q = {:.6}, where `{}` touches `{}`",
+                            s.joint, c.q, c.links[0], c.links[1]
+                        ),
+                        None => format!(
+                            "joint `{}` could move past its {declared_text} without touching anything",
+                            s.joint
+                        ),
                     },
                     None,
                 ),
@@ -134,8 +195,29 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
     for r in &report.rest_contacts {
         let subject = Subject::LinkPair(r.links[0].clone(), r.links[1].clone());
         match r.kind {
-            "overlapping" => push(&REST_OVERLAP, subject, None, format!("links `{}` and `{}` interpenetrate at rest by about {:.6} (tolerance {:.6})", r.links[0], r.links[1], r.overlap.unwrap_or(0.0), report.sweep_setup.tolerance), None),
-            "contained" => push(&REST_OVERLAP, subject, None, format!("link `{}` lies inside `{}` at rest (or the other way round)", r.links[0], r.links[1]), None),
+            "overlapping" => push(
+                &REST_OVERLAP,
+                subject,
+                None,
+                format!(
+                    "links `{}` and `{}` interpenetrate at rest by about {:.6} (tolerance {:.6})",
+                    r.links[0],
+                    r.links[1],
+                    r.overlap.unwrap_or(0.0),
+                    report.sweep_setup.tolerance
+                ),
+                None,
+            ),
+            "contained" => push(
+                &REST_OVERLAP,
+                subject,
+                None,
+                format!(
+                    "link `{}` lies inside `{}` at rest (or the other way round)",
+                    r.links[0], r.links[1]
+                ),
+                None,
+            ),
             _ => {}
         }
     }
@@ -143,9 +225,25 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
         let [part, other] = &c.links;
         let subject = Subject::LinkPair(part.clone(), other.clone());
         if c.kind == "ghost" {
-            push(&GHOST_DUPLICATE, subject, None, format!("{:.0}% of moving link `{part}`'s surface is also in `{other}` at the same place: {}; the copy stays behind when the part moves", c.coverage[0] * 100.0, c.reason), Some(format!("remove the part's triangles from `{other}`")));
+            push(
+                &GHOST_DUPLICATE,
+                subject,
+                None,
+                format!(
+                    "{:.0}% of moving link `{part}`'s surface is also in `{other}` at the same place: {}; the copy stays behind when the part moves",
+                    c.coverage[0] * 100.0,
+                    c.reason
+                ),
+                Some(format!("remove the part's triangles from `{other}`")),
+            );
         } else {
-            push(&FUSED_PART, subject, None, format!("moving link `{part}` is fused with `{other}`: {}", c.reason), Some("split the meshes so each link holds only its own geometry".to_string()));
+            push(
+                &FUSED_PART,
+                subject,
+                None,
+                format!("moving link `{part}` is fused with `{other}`: {}", c.reason),
+                Some("split the meshes so each link holds only its own geometry".to_string()),
+            );
         }
     }
     out

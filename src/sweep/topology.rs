@@ -10,7 +10,9 @@ pub fn clean(vertices: &[Vec3], triangles: &[[u32; 3]]) -> (Vec<Vec3>, Vec<[u32;
     let mut out_v = Vec::new();
     let mut out_t = Vec::with_capacity(triangles.len());
     for t in triangles {
-        let ok = t.iter().all(|&i| vertices.get(i as usize).is_some_and(|v| v.is_finite()))
+        let ok = t
+            .iter()
+            .all(|&i| vertices.get(i as usize).is_some_and(|v| v.is_finite()))
             && t[0] != t[1]
             && t[1] != t[2]
             && t[0] != t[2];
@@ -59,14 +61,22 @@ pub fn erode(vertices: &[Vec3], triangles: &[[u32; 3]], depth: f32) -> Vec<Vec3>
     let face_normals: Vec<Vec3> = triangles
         .iter()
         .map(|t| {
-            let (a, b, c) = (vertices[t[0] as usize], vertices[t[1] as usize], vertices[t[2] as usize]);
+            let (a, b, c) = (
+                vertices[t[0] as usize],
+                vertices[t[1] as usize],
+                vertices[t[2] as usize],
+            );
             (b - a).cross(c - a)
         })
         .collect();
     for (t, n) in triangles.iter().zip(&face_normals) {
         let n = n.normalize_or_zero();
         for k in 0..3 {
-            let (i, j, l) = (t[k] as usize, t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize);
+            let (i, j, l) = (
+                t[k] as usize,
+                t[(k + 1) % 3] as usize,
+                t[(k + 2) % 3] as usize,
+            );
             let angle = (vertices[j] - vertices[i]).angle_between(vertices[l] - vertices[i]);
             if angle.is_finite() {
                 sum[i] += n * angle;
@@ -103,8 +113,16 @@ mod tests {
         for line in obj.lines() {
             let p: Vec<&str> = line.split_whitespace().collect();
             match p.first() {
-                Some(&"v") => m.vertices.push(Vec3::new(p[1].parse().unwrap(), p[2].parse().unwrap(), p[3].parse().unwrap())),
-                Some(&"f") => m.triangles.push([p[1].parse::<u32>().unwrap() - 1, p[2].parse::<u32>().unwrap() - 1, p[3].parse::<u32>().unwrap() - 1]),
+                Some(&"v") => m.vertices.push(Vec3::new(
+                    p[1].parse().unwrap(),
+                    p[2].parse().unwrap(),
+                    p[3].parse().unwrap(),
+                )),
+                Some(&"f") => m.triangles.push([
+                    p[1].parse::<u32>().unwrap() - 1,
+                    p[2].parse::<u32>().unwrap() - 1,
+                    p[3].parse::<u32>().unwrap() - 1,
+                ]),
                 _ => {}
             }
         }

@@ -10,11 +10,15 @@ use super::topology;
 use crate::model::Asset;
 use crate::model::Kinematics;
 use glam::{DAffine3, Vec3};
-use rapier3d::geometry::{ActiveCollisionTypes, ColliderBuilder, ColliderHandle, ColliderSet, SharedShape, TriMeshFlags};
+use rapier3d::geometry::{
+    ActiveCollisionTypes, ColliderBuilder, ColliderHandle, ColliderSet, SharedShape, TriMeshFlags,
+};
 use rapier3d::parry::math::Pose;
 use rapier3d::parry::query;
 use rapier3d::pipeline::CollisionPipeline;
-use rapier3d::prelude::{BroadPhaseBvh, IslandManager, NarrowPhase, RigidBodyBuilder, RigidBodyHandle, RigidBodySet};
+use rapier3d::prelude::{
+    BroadPhaseBvh, IslandManager, NarrowPhase, RigidBodyBuilder, RigidBodyHandle, RigidBodySet,
+};
 use std::collections::HashMap;
 
 pub const WORLD_SIZE: f64 = 1000.0;
@@ -74,7 +78,10 @@ impl World {
         for link in 0..kin.link_names.len() {
             let (mesh, from_visual) = asset.collision_mesh(link);
             let (v, t) = topology::clean(&mesh.vertices, &mesh.triangles);
-            let welded = crate::mesh::weld_vertices(&crate::mesh::TriMesh { vertices: v, triangles: t });
+            let welded = crate::mesh::weld_vertices(&crate::mesh::TriMesh {
+                vertices: v,
+                triangles: t,
+            });
             let vertices: Vec<Vec3> = welded.vertices.iter().map(|p| *p * scale as f32).collect();
             let triangles = welded.triangles;
             let closed = topology::is_closed(&triangles);
@@ -93,7 +100,13 @@ impl World {
             owner.insert(c, (link, Variant::Plain));
             handle.insert((link, Variant::Plain), c);
             body_of.push(Some(body));
-            shapes.push(Some(LinkShape { vertices, triangles, closed, from_visual, shape }));
+            shapes.push(Some(LinkShape {
+                vertices,
+                triangles,
+                closed,
+                from_visual,
+                shape,
+            }));
         }
         let n = shapes.len();
         Some(World {
@@ -131,12 +144,22 @@ impl World {
         if self.handle.contains_key(&(link, Variant::ErodedFor(other))) {
             return true;
         }
-        let Some(s) = &self.shapes[link] else { return false };
-        let Some(shape) = trimesh(topology::erode(&s.vertices, &s.triangles, depth), s.triangles.clone(), false) else {
+        let Some(s) = &self.shapes[link] else {
             return false;
         };
-        let Some(body) = self.body_of[link] else { return false };
-        let c = self.colliders.insert_with_parent(sensor(shape.clone()), body, &mut self.bodies);
+        let Some(shape) = trimesh(
+            topology::erode(&s.vertices, &s.triangles, depth),
+            s.triangles.clone(),
+            false,
+        ) else {
+            return false;
+        };
+        let Some(body) = self.body_of[link] else {
+            return false;
+        };
+        let c = self
+            .colliders
+            .insert_with_parent(sensor(shape.clone()), body, &mut self.bodies);
         self.owner.insert(c, (link, Variant::ErodedFor(other)));
         self.handle.insert((link, Variant::ErodedFor(other)), c);
         self.eroded_shapes.insert((link, other), shape);
@@ -146,8 +169,14 @@ impl World {
     /// A throw-away eroded copy of `link`, for measuring rest overlaps with direct
     /// queries (`Variant::ErodedFor(PROBE)`); no collider is created.
     pub fn add_eroded_probe(&mut self, link: usize, depth: f32) -> bool {
-        let Some(s) = &self.shapes[link] else { return false };
-        match trimesh(topology::erode(&s.vertices, &s.triangles, depth), s.triangles.clone(), false) {
+        let Some(s) = &self.shapes[link] else {
+            return false;
+        };
+        match trimesh(
+            topology::erode(&s.vertices, &s.triangles, depth),
+            s.triangles.clone(),
+            false,
+        ) {
             Some(shape) => {
                 self.eroded_shapes.insert((link, PROBE), shape);
                 true
@@ -164,7 +193,9 @@ impl World {
     pub fn set_configuration(&mut self, q: &[f64]) {
         let poses = self.kin.link_poses(q);
         for (link, body) in self.body_of.iter().enumerate() {
-            let (Some(body), Some(Some(p))) = (body, poses.get(link)) else { continue };
+            let (Some(body), Some(Some(p))) = (body, poses.get(link)) else {
+                continue;
+            };
             let pose = to_pose(p, self.scale);
             self.poses[link] = Some(pose);
             if let Some(b) = self.bodies.get_mut(*body) {
@@ -198,10 +229,19 @@ impl World {
     pub fn contains(&mut self, a: usize, b: usize) -> bool {
         self.pair_tests += 1;
         let inside = |w: &World, outer: usize, inner: usize| -> bool {
-            let (Some(so), Some(si), Some(po), Some(pi)) = (&w.shapes[outer], &w.shapes[inner], w.poses[outer], w.poses[inner]) else {
+            let (Some(so), Some(si), Some(po), Some(pi)) = (
+                &w.shapes[outer],
+                &w.shapes[inner],
+                w.poses[outer],
+                w.poses[inner],
+            ) else {
                 return false;
             };
-            so.closed && si.vertices.first().is_some_and(|v| so.shape.contains_point(&po, pi * *v))
+            so.closed
+                && si
+                    .vertices
+                    .first()
+                    .is_some_and(|v| so.shape.contains_point(&po, pi * *v))
         };
         inside(self, a, b) || inside(self, b, a)
     }
@@ -213,7 +253,12 @@ impl World {
             Variant::Plain => self.shapes[a].as_ref().map(|s| &s.shape),
             Variant::ErodedFor(o) => self.eroded_shapes.get(&(a, o)),
         };
-        let (Some(sa), Some(sb), Some(pa), Some(pb)) = (shape_a, self.shapes[b].as_ref().map(|s| &s.shape), self.poses[a], self.poses[b]) else {
+        let (Some(sa), Some(sb), Some(pa), Some(pb)) = (
+            shape_a,
+            self.shapes[b].as_ref().map(|s| &s.shape),
+            self.poses[a],
+            self.poses[b],
+        ) else {
             return false;
         };
         query::intersection_test(&pa, sa.as_ref(), &pb, sb.as_ref()).is_ok_and(|r| r.intersecting)
@@ -223,7 +268,9 @@ impl World {
     /// a lower bound of the distance between their surfaces.
     pub fn aabb_gap(&self, a: usize, b: usize) -> f64 {
         let bound = |l: usize| Some(self.shapes[l].as_ref()?.shape.compute_aabb(&self.poses[l]?));
-        let (Some(x), Some(y)) = (bound(a), bound(b)) else { return 0.0 };
+        let (Some(x), Some(y)) = (bound(a), bound(b)) else {
+            return 0.0;
+        };
         let d = (x.mins - y.maxs).max(y.mins - x.maxs).max(Vec3::ZERO);
         d.length() as f64
     }
@@ -258,7 +305,11 @@ fn sensor(shape: SharedShape) -> ColliderBuilder {
 /// Pseudo-normals (ORIENTED) only for closed meshes: on open shells they would
 /// claim an inside that does not exist.
 fn trimesh(vertices: Vec<Vec3>, triangles: Vec<[u32; 3]>, oriented: bool) -> Option<SharedShape> {
-    let flags = if oriented { TriMeshFlags::ORIENTED } else { TriMeshFlags::empty() };
+    let flags = if oriented {
+        TriMeshFlags::ORIENTED
+    } else {
+        TriMeshFlags::empty()
+    };
     SharedShape::trimesh_with_flags(vertices, triangles, flags).ok()
 }
 

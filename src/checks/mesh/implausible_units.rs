@@ -30,7 +30,12 @@ pub fn run(asset: &Asset, out: &mut Sink) {
         let mut sizes: Vec<f64> = sized.iter().map(|(_, d)| *d).collect();
         sizes.sort_by(f64::total_cmp);
         let median = sizes[sizes.len() / 2];
-        for (g, d) in &sized {
+        // URDF primitives are metres by definition, so a tiny <box> is a placeholder,
+        // not a units slip: they count towards the median but are not reported.
+        for (g, d) in sized
+            .iter()
+            .filter(|(g, _)| matches!(g.source, GeometrySource::Mesh { .. }))
+        {
             let ratio = d / median;
             if ratio >= SIBLING_RATIO || ratio <= 1.0 / SIBLING_RATIO {
                 let (dir, scale) = if ratio > 1.0 {
