@@ -99,8 +99,14 @@ impl Asset {
             None => urdf::parse(&text),
         };
         issues.sort_by_key(|i| i.span.start);
-        let urdf_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let asset_root = options.asset_root.clone().unwrap_or_else(|| {
+        // Absolute (lexically, no filesystem access), so that `m.urdf` given relative
+        // to the working directory still has a parent folder to confine meshes to.
+        let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+        let urdf_dir = abs(path)
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
+        let asset_root = options.asset_root.as_deref().map(abs).unwrap_or_else(|| {
             urdf_dir
                 .parent()
                 .filter(|p| !p.as_os_str().is_empty())
@@ -171,9 +177,11 @@ impl Asset {
             } => {
                 let resolved = options.packages.resolve(filename, urdf_dir);
                 let is_package = filename.trim_start().starts_with("package://");
-                let escapes = resolved
-                    .as_ref()
-                    .is_ok_and(|p| !is_package && !is_inside(p, &self.asset_root));
+                let escapes = resolved.as_ref().is_ok_and(|p| {
+                    !is_inside(p, &self.asset_root)
+                        && !(is_package
+                            && options.packages.trusted_roots().any(|r| is_inside(p, r)))
+                });
                 let loaded = match &resolved {
                     Ok(p) if !(escapes && options.sandbox) => Some(
                         cache

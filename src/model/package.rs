@@ -63,6 +63,16 @@ impl PackageMap {
         PackageMap::new(explicit, std::env::var("ROS_PACKAGE_PATH").ok().as_deref())
     }
 
+    /// Folders the user named (`--package` and `ROS_PACKAGE_PATH` roots): meshes
+    /// there are trusted even outside the asset folder. Packages found by searching
+    /// upward from the URDF are not: that search can reach any ancestor (`/etc`).
+    pub fn trusted_roots(&self) -> impl Iterator<Item = &Path> {
+        self.explicit
+            .values()
+            .chain(self.ros_package_path.iter())
+            .map(PathBuf::as_path)
+    }
+
     /// Turns a `<mesh filename>` into a path on disk. The file may still be missing.
     pub fn resolve(&self, filename: &str, urdf_dir: &Path) -> Result<PathBuf, ResolveError> {
         let filename = filename.trim();
