@@ -369,3 +369,106 @@ fn sandbox_flag_on_the_cli() {
     assert_eq!(json(false).1, "warning");
     assert_eq!(json(true), (Some(1), "error".to_string()));
 }
+
+const TRI_OBJ: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+
+fn one_mesh_urdf(filename: &str) -> String {
+    format!(
+        "<?xml version=\"1.0\"?>\n<robot name=\"r\"><link name=\"a\"><visual><geometry><mesh filename=\"{filename}\"/></geometry></visual></link></robot>\n"
+    )
+}
+
+/// `pkg/urdf/m.urdf` + `pkg/meshes/a.obj`, and `secret/x.obj` beside `pkg`.
+fn ros_layout(urdf_mesh: &str) -> tempfile::TempDir {
+    let tmp = tempfile::tempdir().unwrap();
+    let pkg = tmp.path().join("pkg");
+    std::fs::create_dir_all(pkg.join("urdf")).unwrap();
+    std::fs::create_dir_all(pkg.join("meshes")).unwrap();
+    std::fs::create_dir_all(tmp.path().join("secret")).unwrap();
+    std::fs::write(pkg.join("meshes/a.obj"), TRI_OBJ).unwrap();
+    std::fs::write(tmp.path().join("secret/x.obj"), TRI_OBJ).unwrap();
+    std::fs::write(pkg.join("urdf/m.urdf"), one_mesh_urdf(urdf_mesh)).unwrap();
+    tmp
+}
+
+fn cli_codes(cwd: &Path, args: &[&str]) -> (Option<i32>, Vec<(String, String)>) {
+    let out = bin()
+        .current_dir(cwd)
+        .args(["check", "--no-sweep", "--format", "json"])
+        .args(args)
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let d = v["assets"][0]["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| {
+            (
+                d["code"].as_str().unwrap().to_string(),
+                d["severity"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect();
+    (out.status.code(), d)
+}
+
+#[test]
+fn escape_check_works_with_relative_urdf_paths() {
+    // `articheck check m.urdf` from the URDF's own folder: the asset folder is still
+    // its parent, so ../../secret escapes (it used to be "inside" an empty root).
+    let tmp = ros_layout("../../secret/x.obj");
+    let urdf_dir = tmp.path().join("pkg/urdf");
+    let (_, d) = cli_codes(&urdf_dir, &["m.urdf"]);
+    assert!(d.contains(&("M008".into(), "warning".into())), "{d:?}");
+    let (code, d) = cli_codes(&urdf_dir, &["--sandbox", "m.urdf"]);
+    assert!(d.contains(&("M008".into(), "error".into())), "{d:?}");
+    assert_eq!(code, Some(1));
+
+    // The ROS layout run from the package folder: ../meshes stays inside.
+    let tmp = ros_layout("../meshes/a.obj");
+    let (code, d) = cli_codes(&tmp.path().join("pkg"), &["--sandbox", "urdf/m.urdf"]);
+    assert!(d.iter().all(|(c, _)| c != "M008"), "{d:?}");
+    assert_eq!(code, Some(0), "{d:?}");
+}
+
+#[test]
+fn sandbox_refuses_packages_found_above_the_asset() {
+    // package://secret is found by the upward search, outside the asset folder.
+    let tmp = ros_layout("package://secret/x.obj");
+    let urdf = tmp.path().join("pkg/urdf/m.urdf");
+    let a = Asset::load(
+        &urdf,
+        &LoadOptions {
+            sandbox: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let GeometrySource::Mesh {
+        escapes, loaded, ..
+    } = &a.geometry[0].source
+    else {
+        panic!()
+    };
+    assert!(*escapes && loaded.is_none(), "{loaded:?}");
+    let d = checks::run_all(&a);
+    assert!(
+        d.iter()
+            .any(|x| x.code == "M008" && x.severity == Severity::Error)
+    );
+
+    // Named explicitly with --package, the same folder is trusted.
+    let secret = tmp.path().join("secret");
+    let (code, d) = cli_codes(
+        tmp.path(),
+        &[
+            "--sandbox",
+            "--package",
+            &format!("secret={}", secret.display()),
+            urdf.to_str().unwrap(),
+        ],
+    );
+    assert!(d.iter().all(|(c, _)| c != "M008"), "{d:?}");
+    assert_eq!(code, Some(0), "{d:?}");
+}
