@@ -328,11 +328,7 @@ fn exit_codes() {
     );
     let empty = tempfile::tempdir().unwrap();
     assert_eq!(
-        run(&[
-            &os("check"),
-            &os("--no-sweep"),
-            &empty.path().as_os_str().to_owned()
-        ]),
+        run(&[&os("check"), &os("--no-sweep"), empty.path().as_os_str()]),
         Some(2)
     );
     // a missing path among good ones is still "could not run"

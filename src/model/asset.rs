@@ -178,9 +178,9 @@ impl Asset {
                 let resolved = options.packages.resolve(filename, urdf_dir);
                 let is_package = filename.trim_start().starts_with("package://");
                 let escapes = resolved.as_ref().is_ok_and(|p| {
-                    !is_inside(p, &self.asset_root)
-                        && !(is_package
-                            && options.packages.trusted_roots().any(|r| is_inside(p, r)))
+                    let trusted =
+                        is_package && options.packages.trusted_roots().any(|r| is_inside(p, r));
+                    !trusted && !is_inside(p, &self.asset_root)
                 });
                 let loaded = match &resolved {
                     Ok(p) if !(escapes && options.sandbox) => Some(
