@@ -237,8 +237,8 @@ fn key(a: usize, b: usize) -> (usize, usize) {
 fn asset_diagonal(asset: &Asset, kin: &Kinematics, reference: &[f64]) -> Option<f64> {
     let poses = kin.link_poses(reference);
     let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-    for link in 0..kin.link_names.len() {
-        let Some(pose) = poses[link] else { continue };
+    for (link, pose) in poses.iter().enumerate() {
+        let Some(pose) = pose else { continue };
         let (mesh, _) = asset.collision_mesh(link);
         for v in mesh.vertices.iter().filter(|v| v.is_finite()) {
             let p = pose.transform_point3(v.as_dvec3());
@@ -564,20 +564,17 @@ impl JointContext<'_> {
         }
         candidates
             .into_iter()
-            .filter_map(
-                |(a, b)| match self.rest_index.get(&key(a, b)).map(|&i| &self.rest[i]) {
-                    None => Some(PairTest::Plain(a, b)),
-                    Some(rc) if rc.erosion.is_some() => {
-                        Some(PairTest::Eroded(rc.index.0, rc.index.1))
+            .map(|(a, b)| match self.rest_index.get(&key(a, b)) {
+                None => PairTest::Plain(a, b),
+                Some(&i) => {
+                    let rc = &self.rest[i];
+                    match (rc.erosion, &rc.rest_depths) {
+                        (Some(_), _) => PairTest::Eroded(rc.index.0, rc.index.1),
+                        (None, Some(_)) => PairTest::Depth(rc.index.0, rc.index.1, i),
+                        (None, None) => PairTest::AwayFromRest(rc.index.0, rc.index.1),
                     }
-                    Some(rc) => Some(match rc.rest_depths {
-                        Some(_) => {
-                            PairTest::Depth(rc.index.0, rc.index.1, self.rest_index[&key(a, b)])
-                        }
-                        None => PairTest::AwayFromRest(rc.index.0, rc.index.1),
-                    }),
-                },
-            )
+                }
+            })
             .collect()
     }
 
