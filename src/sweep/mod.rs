@@ -776,7 +776,7 @@ impl JointContext<'_> {
                         .contact_point(a, Variant::ErodedFor(b), b, Variant::RestPartFor(a))
                 }),
         }
-        .unwrap_or([f64::NAN; 3]);
+        .unwrap_or_else(|| self.world.overlap_midpoint(a, b));
         let (m, o) = if moving.contains(&a) { (a, b) } else { (b, a) };
         Contact {
             q: q_hit,

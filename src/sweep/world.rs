@@ -401,6 +401,18 @@ impl World {
     }
 
     /// A point where `a` and `b` touch or cross, in asset units, at the last poses.
+    /// The middle of the overlap of the two links' world bounding boxes (asset
+    /// units): where a contained part meets its container, as no surfaces cross.
+    pub fn overlap_midpoint(&self, a: usize, b: usize) -> [f64; 3] {
+        let bound = |l: usize| Some(self.shapes[l].as_ref()?.shape.compute_aabb(&self.poses[l]?));
+        let p = match (bound(a), bound(b)) {
+            (Some(x), Some(y)) => (x.mins.max(y.mins) + x.maxs.min(y.maxs)) * 0.5,
+            _ => return [f64::NAN; 3],
+        };
+        let s = self.scale;
+        [p.x as f64 / s, p.y as f64 / s, p.z as f64 / s]
+    }
+
     /// `None` when those two copies do not touch.
     pub fn contact_point(&self, a: usize, va: Variant, b: usize, vb: Variant) -> Option<[f64; 3]> {
         let (sa, sb) = (self.variant_shape(a, va)?, self.variant_shape(b, vb)?);

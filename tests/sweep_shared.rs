@@ -1,0 +1,155 @@
+//! The sweep on the real assets in ../shared/assets: every asset sweeps without
+//! error, and what it reports matches what a person sees (checked by hand and
+//! recorded here).
+
+mod common;
+
+use articheck::pipeline::{CheckOptions, check_file};
+use articheck::report::{AssetReport, Status as AssetStatus};
+use articheck::sweep::{JointSweep, Status, SweepOptions};
+use std::path::{Path, PathBuf};
+
+fn sweep(path: &Path) -> AssetReport {
+    check_file(
+        path,
+        &CheckOptions {
+            sweep: Some(SweepOptions::default()),
+            ..Default::default()
+        },
+    )
+}
+
+fn joint<'a>(r: &'a AssetReport, name: &str) -> &'a JointSweep {
+    r.sweep
+        .as_ref()
+        .unwrap()
+        .sweeps
+        .iter()
+        .find(|s| s.joint == name)
+        .unwrap_or_else(|| panic!("no sweep for {name}"))
+}
+
+fn urdfs(root: &Path) -> Vec<PathBuf> {
+    articheck::pipeline::collect_urdfs(&[root.to_path_buf()]).unwrap()
+}
+
+#[test]
+fn every_shared_asset_sweeps_without_error() {
+    let Some(root) = common::shared_assets() else {
+        return;
+    };
+    let files = urdfs(&root);
+    assert!(files.len() >= 22, "{files:?}");
+    // Two threads: the machines have two cores and PR2 dominates.
+    let reports: Vec<AssetReport> = std::thread::scope(|s| {
+        let (a, b): (Vec<_>, Vec<_>) = files.iter().enumerate().partition(|(i, _)| i % 2 == 0);
+        let ha = s.spawn(move || a.into_iter().map(|(_, f)| sweep(f)).collect::<Vec<_>>());
+        let hb = s.spawn(move || b.into_iter().map(|(_, f)| sweep(f)).collect::<Vec<_>>());
+        let mut v = ha.join().unwrap();
+        v.extend(hb.join().unwrap());
+        v
+    });
+    for r in &reports {
+        assert_ne!(
+            r.status,
+            AssetStatus::Error,
+            "{}: {:?}",
+            r.asset.display(),
+            r.diagnostics
+        );
+        let sweep = r
+            .sweep
+            .as_ref()
+            .unwrap_or_else(|| panic!("{}: no sweep", r.asset.display()));
+        for s in &sweep.sweeps {
+            for c in [&s.first_contact.upper, &s.first_contact.lower]
+                .into_iter()
+                .flatten()
+            {
+                assert!(
+                    c.q.is_finite() && c.point.iter().all(|p| p.is_finite()),
+                    "{}: {s:?}",
+                    r.asset.display()
+                );
+                // A contact lies inside the searched range, on the side it was found.
+                let [lo, hi] = s.searched.unwrap();
+                assert!(
+                    c.q >= lo - 1e-9 && c.q <= hi + 1e-9,
+                    "{}: {s:?}",
+                    r.asset.display()
+                );
+            }
+            if let Some([lo, hi]) = s.free {
+                assert!(
+                    lo <= s.reference && s.reference <= hi,
+                    "{}: free {lo}..{hi} excludes the reference, {s:?}",
+                    r.asset.display()
+                );
+            }
+        }
+    }
+}
+
+/// The same PartNet dishwasher with two joint conventions: kitchen-models (door
+/// origin rpy −π/2, limits [0, π/2]) and GenSim2 (no rpy, limits [−π/2, 0]).
+/// The physical stops must agree: the free intervals map onto each other by
+/// q_gensim2 = −q_kitchen.
+#[test]
+fn the_two_dishwasher_conventions_give_mirrored_stops() {
+    let Some(root) = common::shared_assets() else {
+        return;
+    };
+    let k = sweep(&root.join("kitchen-models/12428_dishwasher/mobility.urdf"));
+    let g = sweep(&root.join("gensim2/12428_dishwasher_gensim2/mobility.urdf"));
+    let (dk, dg) = (joint(&k, "joint_4"), joint(&g, "joint_4"));
+    let (fk, fg) = (dk.free.unwrap(), dg.free.unwrap());
+    assert!(
+        (fk[0] + fg[1]).abs() < 1e-3 && (fk[1] + fg[0]).abs() < 1e-3,
+        "kitchen {fk:?} vs gensim2 {fg:?}"
+    );
+    assert_eq!(
+        (dk.status.upper, dk.status.lower),
+        (dg.status.lower, dg.status.upper)
+    );
+}
+
+/// Recorded by hand from renders and the meshes.
+#[test]
+fn hand_checked_expectations_on_shared_assets() {
+    let Some(root) = common::shared_assets() else {
+        return;
+    };
+    // The refrigerator's two doors touch at rest (MANIFEST): a rest contact, and
+    // the doors still open.
+    let fridge = sweep(&root.join("kitchen-models/12036_refrigerator/mobility.urdf"));
+    let rest = &fridge.sweep.as_ref().unwrap().rest_contacts;
+    assert!(
+        rest.iter()
+            .any(|r| r.links.contains(&"link_0".to_string())
+                && r.links.contains(&"link_1".to_string())),
+        "{rest:?}"
+    );
+    // The bottle cap's limits exclude 0: the reference is clamped to -0.008.
+    let bottle = sweep(&root.join("genesis/3763_bottle/mobility.urdf"));
+    let setup = &bottle.sweep.as_ref().unwrap().sweep_setup;
+    assert!(!setup.clamped.is_empty(), "{setup:?}");
+    let cap = bottle
+        .sweep
+        .as_ref()
+        .unwrap()
+        .sweeps
+        .iter()
+        .find(|s| s.kind == "prismatic")
+        .unwrap();
+    assert!((cap.reference + 0.008).abs() < 1e-12, "{cap:?}");
+    // The continuous pendulum joints are swept a full turn each way.
+    let pendulum = sweep(&root.join("example-robot-data/double_pendulum_continuous/example-robot-data/robots/double_pendulum_description/urdf/double_pendulum_continuous.urdf"));
+    for s in &pendulum.sweep.as_ref().unwrap().sweeps {
+        let [lo, hi] = s.searched.unwrap();
+        assert!(
+            (hi - lo - 2.0 * std::f64::consts::TAU).abs() < 1e-9,
+            "{s:?}"
+        );
+        assert_ne!(s.status.upper, Status::NotSwept);
+    }
+}
