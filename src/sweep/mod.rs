@@ -641,7 +641,7 @@ impl JointContext<'_> {
         let mut last_free = from;
         let mut samples = 0;
         q[ji] = from;
-        self.world.set_configuration(&q);
+        self.world.pose_links(&q);
         loop {
             let gap = self.gap(pairs);
             let advance = self.step_w.max(gap) * per_unit;
@@ -651,7 +651,7 @@ impl JointContext<'_> {
                 (last_free - advance).max(to)
             };
             q[ji] = next;
-            self.world.set_configuration(&q);
+            self.world.pose_links(&q);
             if let Some(hit) = self.colliding(pairs) {
                 return Some(self.bisect(ji, pairs, last_free, next, hit));
             }
@@ -678,7 +678,7 @@ impl JointContext<'_> {
                 break;
             }
             q[ji] = mid;
-            self.world.set_configuration(&q);
+            self.world.pose_links(&q);
             match self.colliding(pairs) {
                 Some(h) => {
                     hit_q = mid;
@@ -703,15 +703,17 @@ impl JointContext<'_> {
     }
 
     fn colliding(&mut self, pairs: &[PairTest]) -> Option<Hit> {
-        let candidates = self.world.candidates();
         let test = |w: &mut World, a: (usize, Variant), b: (usize, Variant)| {
-            candidates.contains(&(a, b)) && w.intersects(a.0, a.1, b.0, b.1)
+            w.boxes_overlap(a.0, a.1, b.0, b.1) && w.intersects(a.0, a.1, b.0, b.1)
         };
         for &p in pairs {
             let hit = match p {
                 PairTest::Plain(a, b) => {
-                    test(self.world, (a, Variant::Plain), (b, Variant::Plain))
-                        || self.world.contains(a, b)
+                    // Containment implies overlapping boxes too.
+                    self.world
+                        .boxes_overlap(a, Variant::Plain, b, Variant::Plain)
+                        && (self.world.intersects(a, Variant::Plain, b, Variant::Plain)
+                            || self.world.contains(a, b))
                 }
                 PairTest::Eroded(a, b) => {
                     test(
@@ -754,7 +756,7 @@ impl JointContext<'_> {
     fn describe(&mut self, ji: usize, q_hit: f64, hit: &Hit) -> Contact {
         let mut q = self.reference.to_vec();
         q[ji] = q_hit;
-        self.world.set_configuration(&q);
+        self.world.pose_links(&q);
         let moving: HashSet<usize> = self.kin.moving_links(ji).into_iter().collect();
         let (a, b) = hit.test.links();
         let point = match hit.test {

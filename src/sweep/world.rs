@@ -249,8 +249,26 @@ impl World {
         self.eroded_shapes.retain(|k, _| k.1 != PROBE);
     }
 
-    /// Poses every body for independent joint values `q` and updates the pipeline.
+    /// Poses every body for independent joint values `q` and runs rapier's
+    /// collision pipeline (broad phase and sensor narrow phase).
     pub fn set_configuration(&mut self, q: &[f64]) {
+        self.pose_links(q);
+        self.pipeline.step(
+            0.0,
+            &mut self.islands,
+            &mut self.broad,
+            &mut self.narrow,
+            &mut self.bodies,
+            &mut self.colliders,
+            &(),
+            &(),
+        );
+    }
+
+    /// Poses every link for `q` without running the pipeline: inside a sweep the
+    /// candidate pairs are known and culled by their boxes, and the narrow phase's
+    /// GJK tests on every overlapping pair were most of the cost (measured on PR2).
+    pub fn pose_links(&mut self, q: &[f64]) {
         let poses = self.kin.link_poses(q);
         for (link, body) in self.body_of.iter().enumerate() {
             let (Some(body), Some(Some(p))) = (body, poses.get(link)) else {
@@ -266,17 +284,18 @@ impl World {
                 b.set_position(pose, true);
             }
         }
-        self.pipeline.step(
-            0.0,
-            &mut self.islands,
-            &mut self.broad,
-            &mut self.narrow,
-            &mut self.bodies,
-            &mut self.colliders,
-            &(),
-            &(),
-        );
         self.pose_queries += 1;
+    }
+
+    /// Whether the world boxes of two copies overlap (a necessary condition for
+    /// any contact, containment included).
+    pub fn boxes_overlap(&self, a: usize, va: Variant, b: usize, vb: Variant) -> bool {
+        let bound =
+            |l: usize, v: Variant| Some(self.variant_shape(l, v)?.compute_aabb(&self.poses[l]?));
+        match (bound(a, va), bound(b, vb)) {
+            (Some(x), Some(y)) => x.loosened(1e-3).intersects(&y),
+            _ => false,
+        }
     }
 
     /// Pairs of colliders whose bounding volumes overlap after the last
