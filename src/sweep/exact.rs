@@ -20,17 +20,29 @@ pub fn meshes_intersect(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3) 
     // Loosen boxes so f32 rounding of the relative pose cannot drop a true pair.
     let slack = 1e-3
         + 1e-6 * (a.local_aabb().half_extents().length() + b.local_aabb().half_extents().length());
-    a.bvh()
-        .leaf_pairs(b.bvh(), |na, nb| {
-            na.aabb()
-                .loosened(slack)
-                .intersects(&nb.aabb().transform_by(&pose_ab))
-        })
-        .any(|(ia, ib)| {
-            let ta = corners(a, ia, &DAffine3::IDENTITY);
-            let tb = corners(b, ib, &ab);
-            triangles_intersect(&ta, &tb)
-        })
+    // Each triangle is converted (and b's transformed) once per call, not once
+    // per candidate pair: touching parts give thousands of pairs.
+    let mut cache_a: std::collections::HashMap<u32, ([DVec3; 3], DVec3, DVec3)> =
+        Default::default();
+    let mut cache_b: std::collections::HashMap<u32, ([DVec3; 3], DVec3, DVec3)> =
+        Default::default();
+    let bounded = |t: [DVec3; 3]| (t, t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
+    for (ia, ib) in a.bvh().leaf_pairs(b.bvh(), |na, nb| {
+        na.aabb()
+            .loosened(slack)
+            .intersects(&nb.aabb().transform_by(&pose_ab))
+    }) {
+        let (ta, la, ha) = *cache_a
+            .entry(ia)
+            .or_insert_with(|| bounded(corners(a, ia, &DAffine3::IDENTITY)));
+        let (tb, lb, hb) = *cache_b
+            .entry(ib)
+            .or_insert_with(|| bounded(corners(b, ib, &ab)));
+        if la.cmple(hb).all() && lb.cmple(ha).all() && triangles_intersect(&ta, &tb) {
+            return true;
+        }
+    }
+    false
 }
 
 fn corners(m: &TriMesh, i: u32, t: &DAffine3) -> [DVec3; 3] {

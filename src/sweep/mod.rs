@@ -30,7 +30,9 @@ pub struct SweepOptions {
     /// Penetration (asset units) below which contact counts as touching; default
     /// [`DEFAULT_TOLERANCE`] × the asset's diagonal.
     pub tolerance: Option<f64>,
-    /// Largest surface displacement between samples (asset units); default the tolerance.
+    /// Largest surface displacement between samples (asset units); default twice
+    /// the tolerance: two 1 mm panels passing each other overlap during 2 mm of
+    /// relative travel, so no sample pair can straddle the overlap.
     pub step: Option<f64>,
     /// Samples per direction before giving up on a direction (then reported).
     pub max_samples: usize,
@@ -157,7 +159,7 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
     let tolerance = options.tolerance.unwrap_or(DEFAULT_TOLERANCE * diagonal);
     let mut world = World::build(asset, diagonal)?;
     let tol_w = (tolerance * world.scale) as f32;
-    let step_w = options.step.unwrap_or(tolerance) * world.scale;
+    let step_w = options.step.unwrap_or(2.0 * tolerance) * world.scale;
     world.contain_margin = tol_w;
     world.set_configuration(&reference);
     let rigid = rigid_groups(kin);
