@@ -223,12 +223,50 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
         open_meshes: names(&|s| !s.closed),
         time_ms: t0.elapsed().as_secs_f64() * 1e3,
     };
+    let mut copies = copies;
+    copies.extend(stuck_parts(&sweeps, &rest_contacts, &copies));
     Some(SweepReport {
         sweep_setup,
         rest_contacts,
         copies,
         sweeps,
     })
+}
+
+/// A part welded to its body: blocked at the reference in both directions its
+/// limits allow, by a link it already overlaps at rest (and not already reported
+/// as a copy).
+fn stuck_parts(
+    sweeps: &[JointSweep],
+    rest: &[RestContact],
+    known: &[CopyFinding],
+) -> Vec<CopyFinding> {
+    let mut out = Vec::new();
+    for s in sweeps {
+        let blocked = |st: Status| st == Status::BlockedAtReference;
+        let (Some(up), Some(lo)) = (&s.first_contact.upper, &s.first_contact.lower) else {
+            continue;
+        };
+        if !(blocked(s.status.upper) && blocked(s.status.lower)) {
+            continue;
+        }
+        for c in [up, lo] {
+            let pair =
+                |r: &&RestContact| r.links.contains(&c.links[0]) && r.links.contains(&c.links[1]);
+            let already = known.iter().chain(&out).any(|k: &CopyFinding| {
+                k.links.contains(&c.links[0]) && k.links.contains(&c.links[1])
+            });
+            if rest.iter().any(|r| pair(&r)) && !already {
+                out.push(CopyFinding {
+                    links: c.links.clone(),
+                    kind: "fused",
+                    coverage: [0.0, 0.0],
+                    reason: format!("joint `{}` cannot move either way from its reference: the overlap grows at once in both directions", s.joint),
+                });
+            }
+        }
+    }
+    out
 }
 
 fn key(a: usize, b: usize) -> (usize, usize) {
