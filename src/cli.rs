@@ -37,6 +37,11 @@ pub enum Command {
     /// Sweep a URDF and write a copy whose limits stop at the first contacts
     /// (only the `lower`/`upper` values of the affected <limit> elements change).
     Calibrate(CalibrateArgs),
+    /// Render one picture of a URDF at a joint vector (CPU ray casting).
+    Render(RenderArgs),
+    /// Write the asset as a GLB: the link tree with visual meshes and one animation clip
+    /// per movable joint sweeping its range.
+    ExportGltf(ExportGltfArgs),
     /// Write procedural scenario assets with a truth.json each.
     Gen {
         /// Scenario kind, or `all` (see --list).
@@ -83,6 +88,57 @@ pub struct CheckArgs {
     /// Only print failing assets and the summary (text format).
     #[arg(short, long)]
     pub quiet: bool,
+    /// Also write an HTML report with pictures to DIR (DIR/index.html, one folder per asset).
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct RenderArgs {
+    pub urdf: PathBuf,
+    /// Joint value over the reference pose, NAME=VALUE (rad or m; `90deg` works), repeatable.
+    /// The links these joints move are tinted.
+    #[arg(long = "joint", value_parser = crate::render::asset::parse_joint_assignment)]
+    pub joints: Vec<(String, f64)>,
+    /// The PNG to write.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    #[arg(long, default_value = "800x600", value_parser = crate::render::asset::parse_size)]
+    pub size: (u32, u32),
+    /// View: a preset (iso, front, back, left, right, top, bottom) or
+    /// `eye=x,y,z;target=x,y,z;fov=deg`, `;ortho` for orthographic.
+    #[arg(long, default_value = "iso")]
+    pub camera: crate::render::ViewSpec,
+    /// Frame the `whole` asset or only the `moving` part.
+    #[arg(long, default_value = "whole")]
+    pub frame: crate::render::asset::Framing,
+    /// Also write the depth map: `.npy` (float32 metres) or a 16-bit PNG (millimetres).
+    #[arg(long)]
+    pub depth: Option<PathBuf>,
+    /// Also write the camera-frame normal map: `.npy` (float32 H×W×3) or an RGB PNG.
+    #[arg(long)]
+    pub normals: Option<PathBuf>,
+    /// Red marker at x,y,z (asset frame), repeatable.
+    #[arg(long = "mark", value_parser = parse_point)]
+    pub marks: Vec<[f32; 3]>,
+    /// Ambient-occlusion samples per pixel (0 = off).
+    #[arg(long, default_value_t = 0)]
+    pub ao: u32,
+    #[arg(long = "package", value_parser = parse_package)]
+    pub packages: Vec<(String, PathBuf)>,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct ExportGltfArgs {
+    pub urdf: PathBuf,
+    /// The GLB to write.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Keyframes per joint clip.
+    #[arg(long, default_value_t = 16)]
+    pub states: usize,
+    #[arg(long = "package", value_parser = parse_package)]
+    pub packages: Vec<(String, PathBuf)>,
 }
 
 #[derive(clap::Args, Debug)]
@@ -126,11 +182,22 @@ fn parse_package(s: &str) -> Result<(String, PathBuf), String> {
     Ok((name.to_string(), PathBuf::from(dir)))
 }
 
+fn parse_point(s: &str) -> Result<[f32; 3], String> {
+    let v: Vec<f32> = s
+        .split(',')
+        .map(|c| c.trim().parse::<f32>().ok().filter(|x| x.is_finite()))
+        .collect::<Option<_>>()
+        .ok_or_else(|| format!("`{s}` is not x,y,z"))?;
+    v.try_into().map_err(|_| format!("`{s}` is not x,y,z"))
+}
+
 pub fn run(cli: Cli) -> i32 {
     match cli.command {
         Command::Check(args) => check(args),
         Command::Explain { code } => explain(code.as_deref()),
         Command::Calibrate(args) => calibrate(args),
+        Command::Render(args) => render(args),
+        Command::ExportGltf(args) => export_gltf(args),
         Command::Gen {
             kind,
             out,
@@ -174,10 +241,39 @@ fn check(args: CheckArgs) -> i32 {
             ..Default::default()
         }),
     };
-    let reports: Vec<_> = files
-        .iter()
-        .map(|f| pipeline::check_file(f, &options))
-        .collect();
+    let reports: Vec<_> = match &args.report {
+        None => files
+            .iter()
+            .map(|f| pipeline::check_file(f, &options))
+            .collect(),
+        Some(dir) => {
+            let mut reports = Vec::new();
+            let mut hrefs = Vec::new();
+            for (i, f) in files.iter().enumerate() {
+                let (r, asset) = pipeline::check_file_keep(f, &options);
+                let folder = report::html::asset_folder_name(i, f);
+                if let Err(e) = report::html::write_asset_report(&dir.join(&folder), &r, asset.as_ref()) {
+                    eprintln!("articheck: cannot write the HTML report under {}: {e}", dir.display());
+                    return EXIT_USAGE;
+                }
+                reports.push(r);
+                hrefs.push(format!("{folder}/index.html"));
+            }
+            let entries: Vec<_> = reports
+                .iter()
+                .zip(hrefs)
+                .map(|(report, href)| report::html::IndexEntry { report, href })
+                .collect();
+            match report::html::write_index(dir, &entries) {
+                Ok(p) => eprintln!("articheck: wrote {}", p.display()),
+                Err(e) => {
+                    eprintln!("articheck: cannot write the HTML report under {}: {e}", dir.display());
+                    return EXIT_USAGE;
+                }
+            }
+            reports
+        }
+    };
     let rendered = match args.format {
         Format::Json => report::json::render(&reports),
         Format::Text => {
@@ -336,6 +432,83 @@ fn gen_scenarios(kind: Option<&str>, out: Option<PathBuf>, seed: u64, list: bool
         }
         Err(e) => {
             eprintln!("articheck: {e}");
+            EXIT_USAGE
+        }
+    }
+}
+
+fn load_for_output(urdf: &std::path::Path, packages: &[(String, PathBuf)]) -> Result<crate::model::Asset, i32> {
+    let load = LoadOptions {
+        packages: PackageMap::from_env(packages.to_vec()),
+        ..Default::default()
+    };
+    crate::model::Asset::load(urdf, &load).map_err(|e| {
+        eprintln!("articheck: {}: {}", urdf.display(), e.reason);
+        EXIT_USAGE
+    })
+}
+
+fn render(args: RenderArgs) -> i32 {
+    use crate::render::asset;
+    let a = match load_for_output(&args.urdf, &args.packages) {
+        Ok(a) => a,
+        Err(code) => return code,
+    };
+    let job = asset::RenderJob {
+        joints: args.joints.clone(),
+        width: args.size.0,
+        height: args.size.1,
+        view: args.camera,
+        framing: args.frame,
+        marks: args.marks.iter().map(|&p| glam::Vec3::from_array(p)).collect(),
+        ao_samples: args.ao,
+    };
+    let rendered = match asset::render_asset(&a, &job) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("articheck: {}: {e}", args.urdf.display());
+            return EXIT_USAGE;
+        }
+    };
+    let mut result = rendered.image.save_png(&args.output).map_err(|e| e.to_string());
+    if result.is_ok()
+        && let Some(p) = &args.depth
+    {
+        result = asset::save_depth(&rendered, p).map(|scale| {
+            if let Some(s) = scale {
+                eprintln!("articheck: depth PNG {}: metres = value x {s}", p.display());
+            }
+        });
+    }
+    if result.is_ok()
+        && let Some(p) = &args.normals
+    {
+        result = asset::save_normals(&rendered, p);
+    }
+    if let Err(e) = result {
+        eprintln!("articheck: cannot write the picture: {e}");
+        return EXIT_USAGE;
+    }
+    EXIT_PASS
+}
+
+fn export_gltf(args: ExportGltfArgs) -> i32 {
+    let a = match load_for_output(&args.urdf, &args.packages) {
+        Ok(a) => a,
+        Err(code) => return code,
+    };
+    match crate::export::asset::save_asset_glb(&a, args.states, &args.output) {
+        Ok(g) => {
+            println!(
+                "wrote {}: {} nodes, {} animation clip(s)",
+                args.output.display(),
+                g.nodes.len() + 1,
+                g.clips.len()
+            );
+            EXIT_PASS
+        }
+        Err(e) => {
+            eprintln!("articheck: {}: {e}", args.urdf.display());
             EXIT_USAGE
         }
     }

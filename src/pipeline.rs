@@ -17,14 +17,21 @@ pub struct CheckOptions {
 
 /// Checks one URDF. Never fails: an unreadable file becomes an `error` report.
 pub fn check_file(path: &Path, options: &CheckOptions) -> AssetReport {
+    check_file_keep(path, options).0
+}
+
+/// [`check_file`], also handing back the loaded asset (for pictures); `None` when the file
+/// could not be read.
+pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Option<Asset>) {
     let t0 = Instant::now();
     let asset = match Asset::load(path, &options.load) {
         Ok(a) => a,
         Err(e) => {
-            return AssetReport::error(
+            let r = AssetReport::error(
                 path.to_path_buf(),
                 format!("cannot read the URDF: {}", e.reason),
             );
+            return (r, None);
         }
     };
     let t_load = t0.elapsed();
@@ -46,7 +53,7 @@ pub fn check_file(path: &Path, options: &CheckOptions) -> AssetReport {
     };
     let mut report = AssetReport::new(&asset, diagnostics, options.gate, timing);
     report.sweep = sweep;
-    report
+    (report, Some(asset))
 }
 
 fn ms(d: std::time::Duration) -> f64 {

@@ -9,6 +9,7 @@
 //! pixel's centre is at `(x + 0.5, y + 0.5)`.
 
 pub mod ao;
+pub mod asset;
 pub mod camera;
 pub mod demo;
 pub mod image;
