@@ -140,11 +140,11 @@ impl<'a> AssetView<'a> {
         scene
     }
 
-    /// A marker radius that reads at any asset size: 1.2 % of the reference diagonal.
+    /// A marker radius that reads at any asset size: 1.8 % of the reference diagonal.
     pub fn marker_radius(&self) -> f32 {
         let s = self.scene(&self.reference(), &[], &[], 0.0);
         s.aabb()
-            .map_or(0.01, |(lo, hi)| 0.012 * (hi - lo).length().max(1e-6))
+            .map_or(0.01, |(lo, hi)| 0.018 * (hi - lo).length().max(1e-6))
     }
 }
 
@@ -195,18 +195,17 @@ impl Rendered {
     }
 }
 
-/// Renders `scene` at `width × height` from `view`, framed to `bounds`; `ao_samples` 0 turns
-/// ambient occlusion off.
+/// Renders `scene` (traced with `bvh`) at `width × height` from `camera`; `ao_samples` 0
+/// turns ambient occlusion off.
 pub fn render_view(
     scene: &Scene,
     bvh: &SceneBvh,
-    view: &ViewSpec,
-    bounds: (Vec3, Vec3),
+    camera: &Camera,
     width: u32,
     height: u32,
     ao_samples: u32,
 ) -> Rendered {
-    let camera = view.camera(bounds, width as f32 / height.max(1) as f32);
+    let camera = *camera;
     let mut hits = bvh.trace(&camera, width, height);
     if ao_samples > 0
         && let Some(aabb) = scene.aabb()
@@ -283,16 +282,17 @@ pub fn sheet_states(sweep: &JointSweep) -> Vec<SheetState> {
     ] {
         if let Some(c) = contact {
             out.push(SheetState {
-                caption: format!("contact {dir} {} {}-{}", fmt(c.q), c.links[0], c.links[1]),
+                caption: format!("contact {dir} {}", fmt(c.q)),
                 q: c.q,
-                contact: Some(Vec3::from_array(c.point.map(|x| x as f32))),
+                contact: Some(Vec3::from_array(c.point.map(|x| x as f32)))
+                    .filter(|p| p.is_finite()),
             });
         }
         if status == Status::LimitPastContact
             && let Some(l) = limit
         {
             out.push(SheetState {
-                caption: format!("limit {dir} {} past contact", fmt(l)),
+                caption: format!("limit {dir} {} (past)", fmt(l)),
                 q: l,
                 contact: None,
             });
@@ -301,12 +301,60 @@ pub fn sheet_states(sweep: &JointSweep) -> Vec<SheetState> {
     out
 }
 
-/// A joint's contact sheet for `view`, every tile from the same camera (framed to the union of
-/// all states) so the tiles compare directly.
+/// Candidate automatic view directions (eye → target): from above, one per horizontal
+/// quadrant, the iso preset's first.
+pub const AUTO_VIEW_DIRS: [[f32; 3]; 4] = [
+    [-1.0, 1.0, -0.8],
+    [-1.0, -1.0, -0.8],
+    [1.0, 1.0, -0.8],
+    [1.0, -1.0, -0.8],
+];
+
+/// The perspective camera, among [`AUTO_VIEW_DIRS`] framed to `bounds`, that shows the most
+/// of the moving parts over all `scenes` (counted on small test renders), so doors are seen
+/// from the side they open to.
+pub fn auto_camera(scenes: &[&Scene], bounds: (Vec3, Vec3), aspect: f32) -> Camera {
+    let (w, h) = ((64.0 * aspect).round().max(8.0) as u32, 64);
+    let bvhs: Vec<SceneBvh> = scenes.iter().map(|s| SceneBvh::build(s)).collect();
+    let cameras = AUTO_VIEW_DIRS.map(|d| {
+        Camera::frame(
+            bounds,
+            Vec3::from_array(d),
+            aspect,
+            super::camera::DEFAULT_FOV_Y_DEG,
+        )
+    });
+    let score = |camera: &Camera| -> usize {
+        scenes
+            .iter()
+            .zip(&bvhs)
+            .map(|(scene, bvh)| {
+                bvh.trace(camera, w, h)
+                    .hits
+                    .iter()
+                    .flatten()
+                    .filter(|hit| scene.parts[hit.part as usize].style == PartStyle::Moving)
+                    .count()
+            })
+            .sum()
+    };
+    let mut best = (0, score(&cameras[0]));
+    for (i, c) in cameras.iter().enumerate().skip(1) {
+        let s = score(c);
+        // Only a clear gain moves away from the usual iso view.
+        if s as f64 > 1.15 * best.1 as f64 {
+            best = (i, s);
+        }
+    }
+    cameras[best.0]
+}
+
+/// A joint's contact sheet for `view` (`None`: [`auto_view`]), every tile from the same camera
+/// (framed to the union of all states) so the tiles compare directly.
 pub fn joint_sheet(
     view: &AssetView,
     sweep: &JointSweep,
-    spec: &ViewSpec,
+    spec: Option<&ViewSpec>,
     tile_width: u32,
     tile_height: u32,
 ) -> Option<RgbImage> {
@@ -327,6 +375,14 @@ pub fn joint_sheet(
         .iter()
         .filter_map(|(_, s)| s.aabb())
         .reduce(|(a0, a1), (b0, b1)| (a0.min(b0), a1.max(b1)))?;
+    let aspect = tile_width as f32 / tile_height as f32;
+    let camera = match spec {
+        Some(s) => s.camera(bounds, aspect),
+        None => {
+            let refs: Vec<&Scene> = scenes.iter().map(|(_, s)| s).collect();
+            auto_camera(&refs, bounds, aspect)
+        }
+    };
     let tiles = scenes
         .iter()
         .map(|(caption, scene)| {
@@ -335,7 +391,7 @@ pub fn joint_sheet(
                 scene.triangle_count(),
                 tile_width as u64 * tile_height as u64,
             );
-            let r = render_view(scene, &bvh, spec, bounds, tile_width, tile_height, ao);
+            let r = render_view(scene, &bvh, &camera, tile_width, tile_height, ao);
             sheet::Tile {
                 caption: caption.clone(),
                 image: r.image,
@@ -379,11 +435,13 @@ pub fn render_asset(asset: &Asset, job: &RenderJob) -> Result<Rendered, String> 
     }
     let bvh = SceneBvh::build(&scene);
     let bounds = framing_bounds(&scene, job.framing);
+    let camera = job
+        .view
+        .camera(bounds, job.width as f32 / job.height.max(1) as f32);
     Ok(render_view(
         &scene,
         &bvh,
-        &job.view,
-        bounds,
+        &camera,
         job.width,
         job.height,
         job.ao_samples,

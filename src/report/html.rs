@@ -10,7 +10,6 @@ use super::{AssetReport, Status};
 use crate::checks::Severity;
 use crate::model::Asset;
 use crate::render::asset::{AssetView, joint_sheet};
-use crate::render::camera::ViewSpec;
 use crate::sweep::{Contact, JointSweep};
 use std::fmt::Write;
 use std::io;
@@ -90,7 +89,6 @@ pub fn write_pictures(dir: &Path, report: &AssetReport, asset: &Asset) -> io::Re
     let Ok(view) = AssetView::new(asset) else {
         return Ok(Vec::new());
     };
-    let spec: ViewSpec = ViewSpec::preset(crate::render::Preset::Iso);
     let mut out = Vec::new();
     for (i, js) in sweep.sweeps.iter().enumerate() {
         if js.status.upper == crate::sweep::Status::NotSwept
@@ -98,7 +96,7 @@ pub fn write_pictures(dir: &Path, report: &AssetReport, asset: &Asset) -> io::Re
         {
             continue;
         }
-        let Some(img) = joint_sheet(&view, js, &spec, TILE_WIDTH, TILE_HEIGHT) else {
+        let Some(img) = joint_sheet(&view, js, None, TILE_WIDTH, TILE_HEIGHT) else {
             continue;
         };
         let file = format!("joint-{i:02}-{}.png", slug(&js.joint));
