@@ -252,8 +252,13 @@ fn check(args: CheckArgs) -> i32 {
             for (i, f) in files.iter().enumerate() {
                 let (r, asset) = pipeline::check_file_keep(f, &options);
                 let folder = report::html::asset_folder_name(i, f);
-                if let Err(e) = report::html::write_asset_report(&dir.join(&folder), &r, asset.as_ref()) {
-                    eprintln!("articheck: cannot write the HTML report under {}: {e}", dir.display());
+                if let Err(e) =
+                    report::html::write_asset_report(&dir.join(&folder), &r, asset.as_ref())
+                {
+                    eprintln!(
+                        "articheck: cannot write the HTML report under {}: {e}",
+                        dir.display()
+                    );
                     return EXIT_USAGE;
                 }
                 reports.push(r);
@@ -267,7 +272,10 @@ fn check(args: CheckArgs) -> i32 {
             match report::html::write_index(dir, &entries) {
                 Ok(p) => eprintln!("articheck: wrote {}", p.display()),
                 Err(e) => {
-                    eprintln!("articheck: cannot write the HTML report under {}: {e}", dir.display());
+                    eprintln!(
+                        "articheck: cannot write the HTML report under {}: {e}",
+                        dir.display()
+                    );
                     return EXIT_USAGE;
                 }
             }
@@ -437,7 +445,10 @@ fn gen_scenarios(kind: Option<&str>, out: Option<PathBuf>, seed: u64, list: bool
     }
 }
 
-fn load_for_output(urdf: &std::path::Path, packages: &[(String, PathBuf)]) -> Result<crate::model::Asset, i32> {
+fn load_for_output(
+    urdf: &std::path::Path,
+    packages: &[(String, PathBuf)],
+) -> Result<crate::model::Asset, i32> {
     let load = LoadOptions {
         packages: PackageMap::from_env(packages.to_vec()),
         ..Default::default()
@@ -460,7 +471,11 @@ fn render(args: RenderArgs) -> i32 {
         height: args.size.1,
         view: args.camera,
         framing: args.frame,
-        marks: args.marks.iter().map(|&p| glam::Vec3::from_array(p)).collect(),
+        marks: args
+            .marks
+            .iter()
+            .map(|&p| glam::Vec3::from_array(p))
+            .collect(),
         ao_samples: args.ao,
     };
     let rendered = match asset::render_asset(&a, &job) {
@@ -470,7 +485,10 @@ fn render(args: RenderArgs) -> i32 {
             return EXIT_USAGE;
         }
     };
-    let mut result = rendered.image.save_png(&args.output).map_err(|e| e.to_string());
+    let mut result = rendered
+        .image
+        .save_png(&args.output)
+        .map_err(|e| e.to_string());
     if result.is_ok()
         && let Some(p) = &args.depth
     {

@@ -56,7 +56,11 @@ fn contact_marker_lands_where_the_truth_contact_projects() {
     let asset = asset.unwrap();
     let js = &report.sweep.as_ref().unwrap().sweeps[0];
     let contact = js.first_contact.upper.as_ref().unwrap();
-    assert!((contact.q - q_truth).abs() < 1e-4, "{} vs {q_truth}", contact.q);
+    assert!(
+        (contact.q - q_truth).abs() < 1e-4,
+        "{} vs {q_truth}",
+        contact.q
+    );
     let point = Vec3::from_array(contact.point.map(|x| x as f32));
 
     let view = AssetView::new(&asset).unwrap();
@@ -81,11 +85,17 @@ fn contact_marker_lands_where_the_truth_contact_projects() {
     let bvh = SceneBvh::build(&scene);
     let (w, h) = (640, 480);
     for preset in [Preset::Iso, Preset::Top, Preset::Front] {
-        let camera: Camera = ViewSpec::preset(preset).camera(scene.aabb().unwrap(), w as f32 / h as f32);
+        let camera: Camera =
+            ViewSpec::preset(preset).camera(scene.aabb().unwrap(), w as f32 / h as f32);
         let r = render_view(&scene, &bvh, &camera, w, h, 0);
-        let (px, _) = camera.project(point, w, h).expect("contact in front of camera");
+        let (px, _) = camera
+            .project(point, w, h)
+            .expect("contact in front of camera");
         let (x, y) = (px.x.floor() as u32, px.y.floor() as u32);
-        assert!(x < w && y < h, "{preset:?}: contact projects off-screen {px}");
+        assert!(
+            x < w && y < h,
+            "{preset:?}: contact projects off-screen {px}"
+        );
         assert_eq!(
             r.image.get(x, y),
             MARKER_RGB,
@@ -134,7 +144,14 @@ fn render_cli_writes_requested_size_and_maps() {
     let status = Command::new(bin())
         .args(["render"])
         .arg(&urdf)
-        .args(["--joint", "door_hinge=60deg", "--size", "320x200", "--camera", "front"])
+        .args([
+            "--joint",
+            "door_hinge=60deg",
+            "--size",
+            "320x200",
+            "--camera",
+            "front",
+        ])
         .arg("-o")
         .arg(&out)
         .arg("--depth")
@@ -156,7 +173,10 @@ fn render_cli_writes_requested_size_and_maps() {
     assert_eq!(shape, vec![200, 320, 3]);
     let n = &normals[3 * (100 * 320 + 160)..3 * (100 * 320 + 160) + 3];
     let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-    assert!((len - 1.0).abs() < 1e-3, "unit normal at the centre, got {n:?}");
+    assert!(
+        (len - 1.0).abs() < 1e-3,
+        "unit normal at the centre, got {n:?}"
+    );
 
     // The other encodings: depth as .npy (metres, agreeing with the PNG's millimetres),
     // normals as PNG.
@@ -164,7 +184,14 @@ fn render_cli_writes_requested_size_and_maps() {
     let status = Command::new(bin())
         .args(["render"])
         .arg(&urdf)
-        .args(["--joint", "door_hinge=60deg", "--size", "320x200", "--camera", "front"])
+        .args([
+            "--joint",
+            "door_hinge=60deg",
+            "--size",
+            "320x200",
+            "--camera",
+            "front",
+        ])
         .arg("-o")
         .arg(tmp.path().join("again.png"))
         .arg("--depth")
@@ -200,14 +227,22 @@ fn check_accessor_bounds(gltf: &gltf::Gltf) {
         assert!(b.length() <= blob_len);
     }
     for v in gltf.views() {
-        assert!(v.offset() + v.length() <= v.buffer().length(), "view {}", v.index());
+        assert!(
+            v.offset() + v.length() <= v.buffer().length(),
+            "view {}",
+            v.index()
+        );
     }
     for a in gltf.accessors() {
         let view = a.view().expect("accessor has a view");
         let elem = a.size();
         let stride = view.stride().unwrap_or(elem);
         let need = a.offset() + stride * (a.count().max(1) - 1) + elem;
-        assert!(need <= view.length(), "accessor {} overruns its view", a.index());
+        assert!(
+            need <= view.length(),
+            "accessor {} overruns its view",
+            a.index()
+        );
         assert_eq!(a.offset() % 4, 0);
     }
 }
@@ -224,10 +259,15 @@ fn export_gltf_reimports_with_expected_nodes_and_channels() {
     let tmp = tempfile::tempdir().unwrap();
     // (scenario, links, clips, channels per clip): 2 channels (translation + rotation) per
     // animated node; a clip animates its joint's child plus each mimic follower's child.
-    let cases: [(&str, usize, Vec<(&str, usize)>); 4] = [
+    type Case = (&'static str, usize, Vec<(&'static str, usize)>);
+    let cases: [Case; 4] = [
         ("cabinet_door", 2, vec![("door_hinge", 2)]),
         ("mimic_gripper", 3, vec![("finger_l_joint", 4)]),
-        ("handle_chain", 3, vec![("door_hinge", 2), ("lever_pivot", 2)]),
+        (
+            "handle_chain",
+            3,
+            vec![("door_hinge", 2), ("lever_pivot", 2)],
+        ),
         ("wheel_continuous", 2, vec![("axle", 2)]),
     ];
     for (kind, links, clips) in cases {
@@ -361,10 +401,18 @@ fn html_report_is_self_contained_and_its_pictures_load_in_chromium() {
         assert!(index.contains(&rel), "index links {rel}");
     }
     let mut images = 0;
-    for p in pages.iter().map(|p| p.as_path()).chain([report.join("index.html").as_path()]) {
+    for p in pages
+        .iter()
+        .map(|p| p.as_path())
+        .chain([report.join("index.html").as_path()])
+    {
         let html = std::fs::read_to_string(p).unwrap();
         for bad in ["http://", "https://", "<link", "@import", "<script src"] {
-            assert!(!html.contains(bad), "{}: `{bad}` is not self-contained", p.display());
+            assert!(
+                !html.contains(bad),
+                "{}: `{bad}` is not self-contained",
+                p.display()
+            );
         }
         for src in html.split("<img ").skip(1) {
             let src = src.split("src=\"").nth(1).unwrap();
@@ -375,13 +423,22 @@ fn html_report_is_self_contained_and_its_pictures_load_in_chromium() {
             images += 1;
         }
     }
-    assert_eq!(images, 2, "one sheet per swept joint (door_hinge, drawer slide)");
+    assert_eq!(
+        images, 2,
+        "one sheet per swept joint (door_hinge, drawer slide)"
+    );
     let door_page = pages
         .iter()
         .find(|p| p.to_string_lossy().contains("cabinet_door"))
         .unwrap();
     let door_html = std::fs::read_to_string(door_page).unwrap();
-    for needle in ["C001", "hint:", "limit-past-contact", "door_hinge", "Contacts at rest"] {
+    for needle in [
+        "C001",
+        "hint:",
+        "limit-past-contact",
+        "door_hinge",
+        "Contacts at rest",
+    ] {
         assert!(door_html.contains(needle), "door page mentions {needle}");
     }
 
@@ -424,7 +481,10 @@ document.body.appendChild(m);});</script></body>",
     assert!(shot.exists(), "screenshot written: {status:?}");
     let shot = image::open(&shot).unwrap().to_rgb8();
     let blue = shot.pixels().filter(|p| is_bluish(p.0)).count();
-    assert!(blue > 2000, "the picture's blue shows in the screenshot ({blue} px)");
+    assert!(
+        blue > 2000,
+        "the picture's blue shows in the screenshot ({blue} px)"
+    );
     let red = shot.pixels().filter(|p| p.0 == MARKER_RGB).count();
     assert!(red > 5, "the red contact marker shows ({red} px)");
 }

@@ -1,4 +1,4 @@
 //! Writers that hand an asset to other tools.
 
-pub mod glb;
 pub mod asset;
+pub mod glb;

@@ -115,7 +115,13 @@ impl<'a> AssetView<'a> {
 
     /// The asset posed at independent joint values `q`: links in `moving` tinted, a marker
     /// of radius `marker_radius` at each contact point (asset frame).
-    pub fn scene(&self, q: &[f64], moving: &[usize], contacts: &[Vec3], marker_radius: f32) -> Scene {
+    pub fn scene(
+        &self,
+        q: &[f64],
+        moving: &[usize],
+        contacts: &[Vec3],
+        marker_radius: f32,
+    ) -> Scene {
         let poses = self.kin.link_poses(q);
         let mut scene = Scene::new();
         for (li, mesh) in self.meshes.iter().enumerate() {
@@ -398,7 +404,10 @@ pub fn joint_sheet(
             }
         })
         .collect::<Vec<_>>();
-    Some(sheet::contact_sheet(&tiles, &sheet::SheetOptions::default()))
+    Some(sheet::contact_sheet(
+        &tiles,
+        &sheet::SheetOptions::default(),
+    ))
 }
 
 /// What `articheck render` draws.

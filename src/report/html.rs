@@ -251,9 +251,9 @@ fn joint_table(out: &mut String, js: &JointSweep) {
             esc(r)
         );
     }
-    let _ = write!(
+    let _ = writeln!(
         out,
-        "<tr><th>samples</th><td>{} ({} pair tests, {} pairs)</td><th>time</th><td>{:.1} ms</td></tr></table>\n",
+        "<tr><th>samples</th><td>{} ({} pair tests, {} pairs)</td><th>time</th><td>{:.1} ms</td></tr></table>",
         js.samples, js.pair_tests, js.pairs, js.time_ms
     );
 }
@@ -373,9 +373,7 @@ Pictures: reference pose, states through the range, first contact in each direct
             if sweep.rest_contacts.is_empty() {
                 out.push_str("<p class=\"muted\">No link pairs touch at the reference pose.</p>\n");
             } else {
-                out.push_str(
-                    "<table><tr><th>links</th><th>kind</th><th>overlap</th></tr>\n",
-                );
+                out.push_str("<table><tr><th>links</th><th>kind</th><th>overlap</th></tr>\n");
                 for r in &sweep.rest_contacts {
                     let overlap = r
                         .overlap
