@@ -106,9 +106,10 @@ pub struct RenderArgs {
     #[arg(long, default_value = "800x600", value_parser = crate::render::asset::parse_size)]
     pub size: (u32, u32),
     /// View: a preset (iso, front, back, left, right, top, bottom) or
-    /// `eye=x,y,z;target=x,y,z;fov=deg`, `;ortho` for orthographic.
-    #[arg(long, default_value = "iso")]
-    pub camera: crate::render::ViewSpec,
+    /// `eye=x,y,z;target=x,y,z;fov=deg`, `;ortho` for orthographic
+    /// [default: the view from above that shows the moving parts best, else iso].
+    #[arg(long)]
+    pub camera: Option<crate::render::ViewSpec>,
     /// Frame the `whole` asset or only the `moving` part.
     #[arg(long, default_value = "whole")]
     pub frame: crate::render::asset::Framing,

@@ -195,9 +195,28 @@ impl Rendered {
         DepthMap::from_hits(&self.hits)
     }
 
-    /// Camera-frame normals (the convention depth+normal predictors consume).
+    /// Camera-frame normals (the convention depth+normal predictors consume), turned to face
+    /// the camera: real meshes often have inconsistent winding, and a predictor never sees
+    /// a back face.
     pub fn normals(&self) -> NormalMap {
-        NormalMap::from_hits(&self.hits, NormalFrame::Camera)
+        let (w, h) = (self.hits.width, self.hits.height);
+        let mut hits = HitBuffer {
+            width: w,
+            height: h,
+            camera: self.hits.camera,
+            hits: self.hits.hits.clone(),
+            occlusion: None,
+        };
+        for (i, hit) in hits.hits.iter_mut().enumerate() {
+            if let Some(hit) = hit {
+                let (x, y) = ((i as u32 % w) as f32 + 0.5, (i as u32 / w) as f32 + 0.5);
+                let (_, dir) = self.camera.ray(x, y, w, h);
+                if hit.normal.dot(dir) > 0.0 {
+                    hit.normal = -hit.normal;
+                }
+            }
+        }
+        NormalMap::from_hits(&hits, NormalFrame::Camera)
     }
 }
 
@@ -417,7 +436,8 @@ pub struct RenderJob {
     pub joints: Vec<(String, f64)>,
     pub width: u32,
     pub height: u32,
-    pub view: ViewSpec,
+    /// `None`: [`auto_camera`] (the quadrant that shows the tinted parts best).
+    pub view: Option<ViewSpec>,
     pub framing: Framing,
     /// Extra red markers (asset frame).
     pub marks: Vec<Vec3>,
@@ -444,9 +464,11 @@ pub fn render_asset(asset: &Asset, job: &RenderJob) -> Result<Rendered, String> 
     }
     let bvh = SceneBvh::build(&scene);
     let bounds = framing_bounds(&scene, job.framing);
-    let camera = job
-        .view
-        .camera(bounds, job.width as f32 / job.height.max(1) as f32);
+    let aspect = job.width as f32 / job.height.max(1) as f32;
+    let camera = match &job.view {
+        Some(v) => v.camera(bounds, aspect),
+        None => auto_camera(&[&scene], bounds, aspect),
+    };
     Ok(render_view(
         &scene,
         &bvh,
