@@ -89,7 +89,8 @@ fn is_edge(hits: &HitBuffer, x: u32, y: u32, hit: &Hit) -> bool {
         .filter(|&(nx, ny)| nx < hits.width && ny < hits.height)
         .any(|(nx, ny)| match hits.get(nx, ny) {
             None => true,
-            Some(n) => n.part != hit.part || n.normal.dot(hit.normal) < CREASE_COS,
+            // |cos|: a flipped neighbour (inconsistent winding) is the same flat surface.
+            Some(n) => n.part != hit.part || n.normal.dot(hit.normal).abs() < CREASE_COS,
         })
 }
 
