@@ -83,5 +83,44 @@ fn bench(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, bench);
+/// A shared real asset (when the corpus is there): FK-posed visual meshes, BVH build and a
+/// 1024×1024 render on one thread, through the same path as `articheck render`.
+fn bench_shared_asset(c: &mut Criterion) {
+    use articheck::render::asset::{AssetView, render_view};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/assets/kitchen-models/12036_refrigerator/mobility.urdf");
+    if !path.exists() {
+        eprintln!(
+            "SKIP: {} not found; shared-asset render bench not run",
+            path.display()
+        );
+        return;
+    }
+    let asset =
+        articheck::model::Asset::load(&path, &articheck::model::LoadOptions::default()).unwrap();
+    let view = AssetView::new(&asset).unwrap();
+    let scene = view.scene(&view.reference(), &[], &[], 0.01);
+    let bounds = scene.aabb().unwrap();
+    let camera =
+        articheck::render::ViewSpec::preset(articheck::render::Preset::Iso).camera(bounds, 1.0);
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut g = c.benchmark_group(format!(
+        "refrigerator_{}k_tris",
+        scene.triangle_count() / 1000
+    ));
+    g.sample_size(10);
+    g.bench_function("build_bvh2", |b| {
+        b.iter(|| black_box(SceneBvh::build(&scene)))
+    });
+    let bvh = SceneBvh::build(&scene);
+    g.bench_function("render_1024_1thread", |b| {
+        b.iter(|| one.install(|| black_box(render_view(&scene, &bvh, &camera, SIZE, SIZE, 0))))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, bench_shared_asset);
 criterion_main!(benches);

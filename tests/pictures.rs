@@ -488,3 +488,38 @@ document.body.appendChild(m);});</script></body>",
     let red = shot.pixels().filter(|p| p.0 == MARKER_RGB).count();
     assert!(red > 5, "the red contact marker shows ({red} px)");
 }
+
+#[test]
+fn framing_the_moving_part_enlarges_it() {
+    use articheck::render::asset::{Framing, RenderJob, render_asset};
+    let tmp = tempfile::tempdir().unwrap();
+    let urdf = scenario("cabinet_door", tmp.path());
+    let asset =
+        articheck::model::Asset::load(&urdf, &articheck::model::LoadOptions::default()).unwrap();
+    let blue = |framing| {
+        let job = RenderJob {
+            joints: vec![("door_hinge".into(), 1.0)],
+            width: 200,
+            height: 150,
+            view: Some(ViewSpec::preset(Preset::Iso)),
+            framing,
+            marks: Vec::new(),
+            ao_samples: 0,
+        };
+        let r = render_asset(&asset, &job).unwrap();
+        r.image
+            .data
+            .chunks_exact(3)
+            .filter(|c| is_bluish([c[0], c[1], c[2]]))
+            .count()
+    };
+    let (whole, moving) = (blue(Framing::Whole), blue(Framing::Moving));
+    assert!(
+        whole > 100,
+        "the door shows when framing the whole asset ({whole} px)"
+    );
+    assert!(
+        moving as f64 > 1.5 * whole as f64,
+        "framing the door enlarges it: {moving} vs {whole} px"
+    );
+}

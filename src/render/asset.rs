@@ -338,9 +338,8 @@ pub const AUTO_VIEW_DIRS: [[f32; 3]; 4] = [
 /// The perspective camera, among [`AUTO_VIEW_DIRS`] framed to `bounds`, that shows the most
 /// of the moving parts over all `scenes` (counted on small test renders), so doors are seen
 /// from the side they open to.
-pub fn auto_camera(scenes: &[&Scene], bounds: (Vec3, Vec3), aspect: f32) -> Camera {
+pub fn auto_camera(scenes: &[(&Scene, &SceneBvh)], bounds: (Vec3, Vec3), aspect: f32) -> Camera {
     let (w, h) = ((64.0 * aspect).round().max(8.0) as u32, 64);
-    let bvhs: Vec<SceneBvh> = scenes.iter().map(|s| SceneBvh::build(s)).collect();
     let cameras = AUTO_VIEW_DIRS.map(|d| {
         Camera::frame(
             bounds,
@@ -352,7 +351,6 @@ pub fn auto_camera(scenes: &[&Scene], bounds: (Vec3, Vec3), aspect: f32) -> Came
     let score = |camera: &Camera| -> usize {
         scenes
             .iter()
-            .zip(&bvhs)
             .map(|(scene, bvh)| {
                 bvh.trace(camera, w, h)
                     .hits
@@ -401,22 +399,23 @@ pub fn joint_sheet(
         .filter_map(|(_, s)| s.aabb())
         .reduce(|(a0, a1), (b0, b1)| (a0.min(b0), a1.max(b1)))?;
     let aspect = tile_width as f32 / tile_height as f32;
+    let bvhs: Vec<SceneBvh> = scenes.iter().map(|(_, s)| SceneBvh::build(s)).collect();
     let camera = match spec {
         Some(s) => s.camera(bounds, aspect),
         None => {
-            let refs: Vec<&Scene> = scenes.iter().map(|(_, s)| s).collect();
+            let refs: Vec<(&Scene, &SceneBvh)> = scenes.iter().map(|(_, s)| s).zip(&bvhs).collect();
             auto_camera(&refs, bounds, aspect)
         }
     };
     let tiles = scenes
         .iter()
-        .map(|(caption, scene)| {
-            let bvh = SceneBvh::build(scene);
+        .zip(&bvhs)
+        .map(|((caption, scene), bvh)| {
             let ao = cheap_ao_samples(
                 scene.triangle_count(),
                 tile_width as u64 * tile_height as u64,
             );
-            let r = render_view(scene, &bvh, &camera, tile_width, tile_height, ao);
+            let r = render_view(scene, bvh, &camera, tile_width, tile_height, ao);
             sheet::Tile {
                 caption: caption.clone(),
                 image: r.image,
@@ -467,7 +466,7 @@ pub fn render_asset(asset: &Asset, job: &RenderJob) -> Result<Rendered, String> 
     let aspect = job.width as f32 / job.height.max(1) as f32;
     let camera = match &job.view {
         Some(v) => v.camera(bounds, aspect),
-        None => auto_camera(&[&scene], bounds, aspect),
+        None => auto_camera(&[(&scene, &bvh)], bounds, aspect),
     };
     Ok(render_view(
         &scene,
