@@ -523,3 +523,25 @@ fn framing_the_moving_part_enlarges_it() {
         "framing the door enlarges it: {moving} vs {whole} px"
     );
 }
+
+#[test]
+fn normal_maps_face_the_camera_whatever_the_winding() {
+    use articheck::render::Scene;
+    use articheck::render::asset::render_view;
+    use articheck::render::demo::box_mesh;
+    // A cube with every triangle wound inwards (as in many real meshes).
+    let mut mesh = box_mesh(Vec3::splat(-0.5), Vec3::splat(0.5));
+    for t in &mut mesh.triangles {
+        t.swap(1, 2);
+    }
+    let scene = Scene::new().with_part("cube", mesh, articheck::render::PartStyle::Static);
+    let bvh = SceneBvh::build(&scene);
+    let camera = ViewSpec::preset(Preset::Front).camera(scene.aabb().unwrap(), 1.0);
+    let r = render_view(&scene, &bvh, &camera, 64, 64, 0);
+    let n = r.normals();
+    // Front view of the +X face: camera-frame normal (0, 0, 1) at the centre.
+    let c = n.get(32, 32);
+    assert!((c - Vec3::Z).length() < 1e-4, "centre normal {c}");
+    let hit_pixels = r.hits.hits.iter().filter(|h| h.is_some()).count();
+    assert!(hit_pixels > 500);
+}

@@ -295,7 +295,10 @@ pub fn asset_page(report: &AssetReport, pictures: &[Picture], back: Option<&str>
         out.push_str(
             "<table><tr><th>severity</th><th>code</th><th>subject</th><th>message</th><th>location</th></tr>\n",
         );
-        for d in &report.diagnostics {
+        // Errors first, then warnings, then info; the pipeline's order within each.
+        let mut sorted: Vec<_> = report.diagnostics.iter().collect();
+        sorted.sort_by_key(|d| std::cmp::Reverse(d.severity));
+        for d in sorted {
             let hint = d
                 .hint
                 .as_ref()
