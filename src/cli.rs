@@ -247,41 +247,19 @@ fn check(args: CheckArgs) -> i32 {
             .iter()
             .map(|f| pipeline::check_file(f, &options))
             .collect(),
-        Some(dir) => {
-            let mut reports = Vec::new();
-            let mut hrefs = Vec::new();
-            for (i, f) in files.iter().enumerate() {
-                let (r, asset) = pipeline::check_file_keep(f, &options);
-                let folder = report::html::asset_folder_name(i, f);
-                if let Err(e) =
-                    report::html::write_asset_report(&dir.join(&folder), &r, asset.as_ref())
-                {
-                    eprintln!(
-                        "articheck: cannot write the HTML report under {}: {e}",
-                        dir.display()
-                    );
-                    return EXIT_USAGE;
-                }
-                reports.push(r);
-                hrefs.push(format!("{folder}/index.html"));
+        Some(dir) => match report::html::check_batch(&files, &options, dir) {
+            Ok((reports, index)) => {
+                eprintln!("articheck: wrote {}", index.display());
+                reports
             }
-            let entries: Vec<_> = reports
-                .iter()
-                .zip(hrefs)
-                .map(|(report, href)| report::html::IndexEntry { report, href })
-                .collect();
-            match report::html::write_index(dir, &entries) {
-                Ok(p) => eprintln!("articheck: wrote {}", p.display()),
-                Err(e) => {
-                    eprintln!(
-                        "articheck: cannot write the HTML report under {}: {e}",
-                        dir.display()
-                    );
-                    return EXIT_USAGE;
-                }
+            Err(e) => {
+                eprintln!(
+                    "articheck: cannot write the HTML report under {}: {e}",
+                    dir.display()
+                );
+                return EXIT_USAGE;
             }
-            reports
-        }
+        },
     };
     let rendered = match args.format {
         Format::Json => report::json::render(&reports),
@@ -486,24 +464,17 @@ fn render(args: RenderArgs) -> i32 {
             return EXIT_USAGE;
         }
     };
-    let mut result = rendered
-        .image
-        .save_png(&args.output)
-        .map_err(|e| e.to_string());
-    if result.is_ok()
-        && let Some(p) = &args.depth
-    {
-        result = asset::save_depth(&rendered, p).map(|scale| {
-            if let Some(s) = scale {
-                eprintln!("articheck: depth PNG {}: metres = value x {s}", p.display());
-            }
-        });
-    }
-    if result.is_ok()
-        && let Some(p) = &args.normals
-    {
-        result = asset::save_normals(&rendered, p);
-    }
+    let result = asset::save_outputs(
+        &rendered,
+        &args.output,
+        args.depth.as_deref(),
+        args.normals.as_deref(),
+    )
+    .map(|scale| {
+        if let (Some(p), Some(s)) = (&args.depth, scale) {
+            eprintln!("articheck: depth PNG {}: metres = value x {s}", p.display());
+        }
+    });
     if let Err(e) = result {
         eprintln!("articheck: cannot write the picture: {e}");
         return EXIT_USAGE;

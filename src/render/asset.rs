@@ -542,3 +542,22 @@ fn is_npy(path: &std::path::Path) -> bool {
     path.extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("npy"))
 }
+
+/// Writes the picture to `image`, and the depth and normal maps when asked (by extension, see
+/// [`save_depth`] and [`save_normals`]); returns the depth PNG's scale if one was written.
+pub fn save_outputs(
+    rendered: &Rendered,
+    image: &std::path::Path,
+    depth: Option<&std::path::Path>,
+    normals: Option<&std::path::Path>,
+) -> Result<Option<f32>, String> {
+    rendered.image.save_png(image).map_err(|e| e.to_string())?;
+    let scale = match depth {
+        Some(p) => save_depth(rendered, p)?,
+        None => None,
+    };
+    if let Some(p) = normals {
+        save_normals(rendered, p)?;
+    }
+    Ok(scale)
+}

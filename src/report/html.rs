@@ -125,6 +125,31 @@ pub fn write_asset_report(
     Ok(pictures)
 }
 
+/// Checks every file (keeping each asset only while its pictures are drawn) and writes the
+/// whole report under `dir`: one folder per asset and the top-level `index.html` (returned).
+pub fn check_batch(
+    files: &[PathBuf],
+    options: &crate::pipeline::CheckOptions,
+    dir: &Path,
+) -> io::Result<(Vec<AssetReport>, PathBuf)> {
+    let mut reports = Vec::new();
+    let mut hrefs = Vec::new();
+    for (i, f) in files.iter().enumerate() {
+        let (r, asset) = crate::pipeline::check_file_keep(f, options);
+        let folder = asset_folder_name(i, f);
+        write_asset_report(&dir.join(&folder), &r, asset.as_ref())?;
+        reports.push(r);
+        hrefs.push(format!("{folder}/index.html"));
+    }
+    let entries: Vec<_> = reports
+        .iter()
+        .zip(hrefs)
+        .map(|(report, href)| IndexEntry { report, href })
+        .collect();
+    let index = write_index(dir, &entries)?;
+    Ok((reports, index))
+}
+
 /// One row of the batch index: the report and its page relative to the index.
 pub struct IndexEntry<'a> {
     pub report: &'a AssetReport,
