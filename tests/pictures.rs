@@ -364,7 +364,8 @@ fn chromium_cmd(exe: &Path, profile: &Path) -> Command {
         "--hide-scrollbars",
         "--virtual-time-budget=5000",
     ])
-    .arg(format!("--user-data-dir={}", profile.display()));
+    .arg(format!("--user-data-dir={}", profile.display()))
+    .stdin(std::process::Stdio::null());
     c
 }
 
