@@ -37,6 +37,9 @@ pub enum Command {
     /// Sweep a URDF and write a copy whose limits stop at the first contacts
     /// (only the `lower`/`upper` values of the affected <limit> elements change).
     Calibrate(CalibrateArgs),
+    /// Compare a predicted asset with its ground truth (CD, F-score, joint errors over
+    /// K joint states); two directories compare every URDF pair by relative path.
+    Compare(CompareArgs),
     /// Write procedural scenario assets with a truth.json each.
     Gen {
         /// Scenario kind, or `all` (see --list).
@@ -105,6 +108,53 @@ pub struct CalibrateArgs {
     pub packages: Vec<(String, PathBuf)>,
 }
 
+#[derive(clap::Args, Debug)]
+pub struct CompareArgs {
+    /// Predicted URDF (or directory of URDFs).
+    pub pred: PathBuf,
+    /// Ground-truth URDF (or directory, paired with PRED by relative path).
+    pub gt: PathBuf,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Number of joint states, from each joint's reference to its farther limit.
+    #[arg(long, default_value_t = 6)]
+    pub states: usize,
+    /// Surface points per side, per state (and per moving part).
+    #[arg(long, default_value_t = 100_000)]
+    pub points: usize,
+    /// F-score threshold, in the comparison frame (0.05 = 5% of the GT's largest side).
+    #[arg(long, default_value_t = 0.05)]
+    pub threshold: f64,
+    /// Rigidly align the prediction to the GT at state 0 (ICP) before comparing.
+    #[arg(long, value_enum, default_value_t = AlignArg::None)]
+    pub align: AlignArg,
+    /// `gt`: one similarity from the GT bbox for both; `per-asset`: FreeArt3D's own
+    /// normalisation of each asset; `none`: asset units.
+    #[arg(long, value_enum, default_value_t = NormalizeArg::Gt)]
+    pub normalize: NormalizeArg,
+    /// Sampling seed (both sides use the same one).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    #[arg(long = "package", value_parser = parse_package)]
+    pub packages: Vec<(String, PathBuf)>,
+    /// Write the report to FILE instead of standard output.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum AlignArg {
+    None,
+    Rigid,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum NormalizeArg {
+    Gt,
+    PerAsset,
+    None,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     Text,
@@ -131,6 +181,7 @@ pub fn run(cli: Cli) -> i32 {
         Command::Check(args) => check(args),
         Command::Explain { code } => explain(code.as_deref()),
         Command::Calibrate(args) => calibrate(args),
+        Command::Compare(args) => compare(args),
         Command::Gen {
             kind,
             out,
@@ -284,6 +335,98 @@ fn calibrate(args: CalibrateArgs) -> i32 {
         println!("{}", calibrate::describe(e));
     }
     println!("{} limit(s) changed; wrote {}", edits.len(), out.display());
+    EXIT_PASS
+}
+
+fn compare(args: CompareArgs) -> i32 {
+    use crate::compare::{Align, CompareOptions, Normalize, batch, compare_assets, report};
+    let options = CompareOptions {
+        states: args.states,
+        points: args.points,
+        threshold: args.threshold,
+        align: match args.align {
+            AlignArg::None => Align::None,
+            AlignArg::Rigid => Align::Rigid,
+        },
+        normalize: match args.normalize {
+            NormalizeArg::Gt => Normalize::Gt,
+            NormalizeArg::PerAsset => Normalize::PerAsset,
+            NormalizeArg::None => Normalize::None,
+        },
+        seed: args.seed,
+    };
+    if options.states == 0 || options.points == 0 {
+        eprintln!("articheck: --states and --points must be at least 1");
+        return EXIT_USAGE;
+    }
+    if !(options.threshold.is_finite() && options.threshold > 0.0) {
+        eprintln!("articheck: --threshold must be a positive number");
+        return EXIT_USAGE;
+    }
+    let load = LoadOptions {
+        packages: PackageMap::from_env(args.packages.clone()),
+        ..Default::default()
+    };
+    let kind = |p: &std::path::Path| std::fs::metadata(p).map(|m| m.is_dir());
+    let rendered = match (kind(&args.pred), kind(&args.gt)) {
+        (Err(e), _) => {
+            eprintln!("articheck: {}: {e}", args.pred.display());
+            return EXIT_USAGE;
+        }
+        (_, Err(e)) => {
+            eprintln!("articheck: {}: {e}", args.gt.display());
+            return EXIT_USAGE;
+        }
+        (Ok(true), Ok(true)) => match batch::compare_dirs(&args.pred, &args.gt, &load, &options) {
+            Ok(b) => match args.format {
+                Format::Json => {
+                    serde_json::to_string_pretty(&batch::to_json(&b, &options)).unwrap_or_default()
+                        + "\n"
+                }
+                Format::Text => batch::to_text(&b),
+            },
+            Err(e) => {
+                eprintln!("articheck: {e}");
+                return EXIT_USAGE;
+            }
+        },
+        (Ok(false), Ok(false)) => {
+            let load_one = |p: &std::path::Path| crate::model::Asset::load(p, &load);
+            let (pa, ga) = match (load_one(&args.pred), load_one(&args.gt)) {
+                (Ok(a), Ok(b)) => (a, b),
+                (Err(e), _) | (_, Err(e)) => {
+                    eprintln!("articheck: {e}");
+                    return EXIT_USAGE;
+                }
+            };
+            match compare_assets(&pa, &ga, &options) {
+                Ok(c) => match args.format {
+                    Format::Json => {
+                        serde_json::to_string_pretty(&report::to_json(&c, &args.pred, &args.gt))
+                            .unwrap_or_default()
+                            + "\n"
+                    }
+                    Format::Text => report::to_text(&c, &args.pred, &args.gt),
+                },
+                Err(e) => {
+                    eprintln!(
+                        "articheck: cannot compare {} with {}: {e}\n  hint: `articheck check` diagnoses an asset",
+                        args.pred.display(),
+                        args.gt.display()
+                    );
+                    return EXIT_USAGE;
+                }
+            }
+        }
+        _ => {
+            eprintln!("articheck: PRED and GT must both be URDF files or both be directories");
+            return EXIT_USAGE;
+        }
+    };
+    if let Err(e) = emit(&rendered, args.output.as_ref()) {
+        eprintln!("articheck: cannot write the report: {e}");
+        return EXIT_USAGE;
+    }
     EXIT_PASS
 }
 

@@ -22,23 +22,37 @@
 //! [`hungarian`] (optimal part/joint matching), [`normalize`] (normalising similarities and
 //! rigid ICP alignment), [`shapes`] (analytic test surfaces for tests and benches).
 //!
+//! The asset-level protocol on top: [`articulated`] (posing an asset), [`frame`] (the
+//! comparison frame), [`matching`] (joint matching), [`states`] (the K states),
+//! [`correspondence`] (physical correspondence of two joint conventions), [`protocol`] (the
+//! whole comparison), [`report`] (JSON / text), [`batch`] (directory pairs).
+//!
 //! Typical use (the URDF layer supplies posed meshes and joints in one frame):
 //! `let s = Similarity::from_gt_bbox(&gt)?;` then
 //! `compare_surfaces(&s.mesh(&pred), &s.mesh(&gt), 100_000, seed, 0.05)` and
 //! `joint_errors(&s.joint(&pred_joint), &s.joint(&gt_joint))`, with [`assign`] pairing parts or
 //! joints first when there are several.
 
+pub mod articulated;
+pub mod batch;
 pub mod chamfer;
+pub mod correspondence;
+pub mod frame;
 pub mod hungarian;
 pub mod joint_error;
+pub mod matching;
 pub mod nearest;
 pub mod normalize;
+pub mod protocol;
+pub mod report;
 pub mod sampling;
 pub mod shapes;
+pub mod states;
 
 pub use chamfer::{PointMetrics, compare_point_sets, compare_surfaces, point_metrics};
 pub use hungarian::{Assignment, assign};
 pub use joint_error::{JointKind, JointLine};
 pub use nearest::{NearestError, NearestIndex, brute_force_distances, nearest_distances};
 pub use normalize::{RigidAlignment, Similarity, rigid_align};
+pub use protocol::{Align, CompareOptions, Comparison, Normalize, compare_assets};
 pub use sampling::sample_surface;
