@@ -119,9 +119,13 @@ pub struct CompareArgs {
     /// Number of joint states, from each joint's reference to its farther limit.
     #[arg(long, default_value_t = 6)]
     pub states: usize,
-    /// Surface points per side, per state (and per moving part).
+    /// Surface points per side, per state (whole surface).
     #[arg(long, default_value_t = 100_000)]
     pub points: usize,
+    /// Surface points per side for each matched moving part's own CD / F
+    /// [default: min(20000, --points)].
+    #[arg(long)]
+    pub part_points: Option<usize>,
     /// F-score threshold, in the comparison frame (0.05 = 5% of the GT's largest side).
     #[arg(long, default_value_t = 0.05)]
     pub threshold: f64,
@@ -343,6 +347,7 @@ fn compare(args: CompareArgs) -> i32 {
     let options = CompareOptions {
         states: args.states,
         points: args.points,
+        part_points: args.part_points.unwrap_or(args.points.min(20_000)),
         threshold: args.threshold,
         align: match args.align {
             AlignArg::None => Align::None,
@@ -355,8 +360,8 @@ fn compare(args: CompareArgs) -> i32 {
         },
         seed: args.seed,
     };
-    if options.states == 0 || options.points == 0 {
-        eprintln!("articheck: --states and --points must be at least 1");
+    if options.states == 0 || options.points == 0 || options.part_points == 0 {
+        eprintln!("articheck: --states, --points and --part-points must be at least 1");
         return EXIT_USAGE;
     }
     if !(options.threshold.is_finite() && options.threshold > 0.0) {

@@ -18,6 +18,7 @@ fn opts(states: usize, points: usize, normalize: Normalize) -> CompareOptions {
     CompareOptions {
         states,
         points,
+        part_points: points,
         threshold: 0.05,
         align: Align::None,
         normalize,
@@ -92,7 +93,10 @@ fn translated_prediction_gives_the_closed_form_directional_distances() {
         };
         spec.link(
             "body",
-            vec![Cuboid::new(DVec3::new(x, 0.0, 0.0), DVec3::new(1.0 + x, 1.0, 1.0))],
+            vec![Cuboid::new(
+                DVec3::new(x, 0.0, 0.0),
+                DVec3::new(1.0 + x, 1.0, 1.0),
+            )],
         );
         spec.write(&t.path().join(name), &serde_json::json!({}))
             .unwrap()
@@ -110,8 +114,13 @@ fn translated_prediction_gives_the_closed_form_directional_distances() {
     }
     // The same in the GT-normalised frame: every length divides by the GT's largest side (1),
     // and `gt` normalisation keeps the misplacement (unlike per-asset).
+    // (The normalised vertices round differently in f32, so the samples are independent of
+    // the asset-unit ones: the same bound applies, not equality.)
     let g = compare(&pred, &gt, &opts(1, n, Normalize::Gt));
-    assert!((g.summary.accuracy - c.summary.accuracy).abs() < 1e-6);
+    assert_eq!(g.normalization.gt.scale, 1.0);
+    for m in [g.summary.accuracy, g.summary.completeness] {
+        assert!(m >= continuum - 5.0 * sigma && m <= upper, "{m}");
+    }
     let per_asset = compare(&pred, &gt, &opts(1, n, Normalize::PerAsset));
     assert!(per_asset.summary.cd < 0.01, "{}", per_asset.summary.cd);
     // Rigid alignment recovers the shift and reports it.
@@ -214,7 +223,10 @@ fn every_shared_asset_compared_with_itself_is_perfect() {
         }
         assert_eq!(c.matching.unmatched_pred.len(), 0, "{name}");
         for j in &c.joints {
-            assert_eq!(j.pred, j.gt, "{name}: self-matching pairs each joint with itself");
+            assert_eq!(
+                j.pred, j.gt,
+                "{name}: self-matching pairs each joint with itself"
+            );
             assert_eq!(j.axis_error_rad, Some(0.0), "{name} {}", j.pred);
             assert!(j.pivot_error.is_none_or(|p| p == 0.0), "{name} {}", j.pred);
         }
@@ -249,7 +261,10 @@ fn dishwasher_conventions_same_geometry_at_matching_states_different_declared_ra
     // Declared ranges differ by the zero offset at both ends.
     let r = j.range_error.unwrap();
     let h = std::f64::consts::FRAC_PI_2;
-    assert!((r.lower - h).abs() < 1e-9 && (r.upper - h).abs() < 1e-9, "{r:?}");
+    assert!(
+        (r.lower - h).abs() < 1e-9 && (r.upper - h).abs() < 1e-9,
+        "{r:?}"
+    );
     // ... while the physical travel is the same.
     let k = j.correspondence.as_ref().unwrap();
     assert_eq!(k.direction, 1.0);
@@ -264,7 +279,11 @@ fn dishwasher_conventions_same_geometry_at_matching_states_different_declared_ra
         "protocol CD {} F {}; physical CD {} F {}",
         c.summary.cd, c.summary.fscore, ph.cd, ph.fscore
     );
-    assert!(ph.cd < 3.0 * floor * 2.0, "physical CD {} floor {floor}", ph.cd);
+    assert!(
+        ph.cd < 3.0 * floor * 2.0,
+        "physical CD {} floor {floor}",
+        ph.cd
+    );
     assert!(c.summary.cd > 3.0 * ph.cd);
     assert!(ph.fscore > 0.99);
     // Protocol state 0 (kitchen closed vs gensim2 open) vs state 5 (open vs closed) are the
@@ -272,4 +291,109 @@ fn dishwasher_conventions_same_geometry_at_matching_states_different_declared_ra
     for (s, p) in c.states.iter().zip(&c.physical.states) {
         assert!(p.whole.cd <= s.whole.cd + 1e-3, "state {}", s.index);
     }
+}
+
+fn articheck(args: &[&std::ffi::OsStr]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_articheck"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn cli_single_pair_directories_and_bad_input() {
+    let t = tempfile::tempdir().unwrap();
+    let (pred, gt) = (t.path().join("pred"), t.path().join("gt"));
+    for (root, shift) in [(&pred, 0.05), (&gt, 0.0)] {
+        for (cat, name) in [("cabinet", "a"), ("cabinet", "b"), ("door", "c")] {
+            cabinet(
+                &root.join(cat),
+                name,
+                "revolute",
+                DVec3::new(shift, 0.0, 0.0),
+                DVec3::Z,
+            );
+        }
+    }
+    // One file only on each side.
+    cabinet(&pred.join("extra"), "x", "revolute", DVec3::ZERO, DVec3::Z);
+    cabinet(&gt.join("missing"), "y", "revolute", DVec3::ZERO, DVec3::Z);
+    let os = |s: &str| std::ffi::OsString::from(s);
+    let small = ["--points", "2000", "--states", "2"].map(os);
+    let mut args = vec![
+        pred.clone().into_os_string(),
+        gt.clone().into_os_string(),
+        os("--format"),
+        os("json"),
+    ];
+    args.extend(small.iter().cloned());
+    let refs: Vec<&std::ffi::OsStr> = args.iter().map(|a| a.as_os_str()).collect();
+    let (code, out, err) = articheck(&refs);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["rows"].as_array().unwrap().len(), 3);
+    assert_eq!(v["categories"]["cabinet"]["assets"], 2);
+    assert_eq!(v["categories"]["door"]["assets"], 1);
+    assert_eq!(v["overall"]["assets"], 3);
+    assert!((v["overall"]["pivot_error_mean"].as_f64().unwrap() - 0.05 / 1.1).abs() < 1e-6);
+    assert_eq!(v["unmatched_pred"][0], "extra/x/x.urdf");
+    assert_eq!(v["unmatched_gt"][0], "missing/y/y.urdf");
+
+    // A single pair, text output to a file.
+    let a = gt.join("cabinet/a/a.urdf");
+    let report = t.path().join("r.txt");
+    let mut args = vec![
+        a.clone().into_os_string(),
+        a.clone().into_os_string(),
+        os("-o"),
+        report.clone().into_os_string(),
+    ];
+    args.extend(small.iter().cloned());
+    let refs: Vec<&std::ffi::OsStr> = args.iter().map(|a| a.as_os_str()).collect();
+    assert_eq!(articheck(&refs).0, 0);
+    assert!(
+        std::fs::read_to_string(&report)
+            .unwrap()
+            .contains("hinge -> hinge")
+    );
+
+    // Bad input: exit 2 with a message, never a panic.
+    let missing = t.path().join("nope.urdf");
+    for bad in [
+        vec![missing.clone().into_os_string(), a.clone().into_os_string()],
+        vec![a.clone().into_os_string(), pred.clone().into_os_string()],
+        vec![
+            a.clone().into_os_string(),
+            a.clone().into_os_string(),
+            os("--states"),
+            os("0"),
+        ],
+        vec![
+            a.clone().into_os_string(),
+            a.clone().into_os_string(),
+            os("--threshold"),
+            os("-1"),
+        ],
+    ] {
+        let refs: Vec<&std::ffi::OsStr> = bad.iter().map(|a| a.as_os_str()).collect();
+        let (code, _, err) = articheck(&refs);
+        assert_eq!(code, 2, "{bad:?}: {err}");
+        assert!(
+            err.starts_with("articheck: ") && !err.contains("panicked"),
+            "{err}"
+        );
+    }
+    let empty = t.path().join("empty.urdf");
+    std::fs::write(&empty, "<robot name=\"e\"><link name=\"l\"/></robot>").unwrap();
+    let (code, _, err) = articheck(&[empty.as_os_str(), a.as_os_str()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("no link has visual or collision geometry"),
+        "{err}"
+    );
 }

@@ -55,7 +55,11 @@ fn urdfs(dir: &Path) -> Result<BTreeMap<String, PathBuf>, String> {
     Ok(files
         .into_iter()
         .filter_map(|f| {
-            let rel = f.strip_prefix(dir).ok()?.to_string_lossy().replace('\\', "/");
+            let rel = f
+                .strip_prefix(dir)
+                .ok()?
+                .to_string_lossy()
+                .replace('\\', "/");
             Some((rel, f))
         })
         .collect())
@@ -102,8 +106,16 @@ pub fn compare_dirs(
 ) -> Result<Batch, String> {
     let pred = urdfs(pred_dir)?;
     let gt = urdfs(gt_dir)?;
-    let unmatched_pred: Vec<String> = pred.keys().filter(|k| !gt.contains_key(*k)).cloned().collect();
-    let unmatched_gt: Vec<String> = gt.keys().filter(|k| !pred.contains_key(*k)).cloned().collect();
+    let unmatched_pred: Vec<String> = pred
+        .keys()
+        .filter(|k| !gt.contains_key(*k))
+        .cloned()
+        .collect();
+    let unmatched_gt: Vec<String> = gt
+        .keys()
+        .filter(|k| !pred.contains_key(*k))
+        .cloned()
+        .collect();
     let mut rows = Vec::new();
     for (rel, g) in &gt {
         let Some(p) = pred.get(rel) else { continue };
@@ -206,7 +218,10 @@ pub fn to_text(b: &Batch) -> String {
     for (k, v) in &b.categories {
         line(
             &mut s,
-            &format!("  {k} ({})", v.get("assets").and_then(Value::as_u64).unwrap_or(0)),
+            &format!(
+                "  {k} ({})",
+                v.get("assets").and_then(Value::as_u64).unwrap_or(0)
+            ),
             v,
         );
     }

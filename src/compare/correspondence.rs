@@ -27,9 +27,9 @@
 //! approximation; the states themselves are always posed by full forward kinematics).
 
 use crate::compare::articulated::{Articulated, MovableJoint};
-use crate::compare::chamfer::directional_distances;
 use crate::compare::frame::Frame;
 use crate::compare::joint_error::{JointKind, JointLine};
+use crate::compare::nearest::NearestIndex;
 use crate::compare::sampling::sample_surface;
 use glam::{DQuat, DVec3, Vec3};
 use serde::Serialize;
@@ -80,17 +80,20 @@ fn moved(points: &[Vec3], line: &JointLine, delta: f64, scale: f64) -> Vec<Vec3>
             .collect()
     } else {
         let t = a * delta * scale;
-        points.iter().map(|p| (p.as_dvec3() + t).as_vec3()).collect()
+        points
+            .iter()
+            .map(|p| (p.as_dvec3() + t).as_vec3())
+            .collect()
     }
 }
 
-fn objective(a: &[Vec3], b: &[Vec3]) -> f64 {
-    match directional_distances(a, b) {
-        Ok((ab, ba)) => {
-            0.5 * (ab.iter().sum::<f64>() / ab.len() as f64 + ba.iter().sum::<f64>() / ba.len() as f64)
-        }
-        Err(_) => f64::INFINITY,
-    }
+/// Mean of the two directional mean nearest distances between `a` and the indexed set `b`.
+fn objective(a: &[Vec3], b: &NearestIndex) -> f64 {
+    let Ok(ia) = NearestIndex::new(a) else {
+        return f64::INFINITY;
+    };
+    let mean = |d: Vec<f64>| d.iter().sum::<f64>() / d.len().max(1) as f64;
+    0.5 * (mean(b.distances_from(&ia)) + mean(ia.distances_from(b)))
 }
 
 /// Minimises `f` over `[lo, hi]`: a grid of `n` values plus `extra`, then golden-section
@@ -182,7 +185,8 @@ pub fn correspond(
     if gt_points.is_empty() || pred_points.is_empty() {
         return None;
     }
-    let f = |q: f64| objective(&moved(&pred_points, &p_line, q - p_ref, sp), &gt_points);
+    let gt_index = NearestIndex::new(&gt_points).ok()?;
+    let f = |q: f64| objective(&moved(&pred_points, &p_line, q - p_ref, sp), &gt_index);
     let pred_travel = travel(pj, p_ref);
     let (lo, hi, n) = if p_line.kind.is_rotational() {
         (p_ref - PI, p_ref + PI, 73)
@@ -191,7 +195,12 @@ pub fn correspond(
         let span = (h - l).max(0.05 / sp);
         (l - span, h + span, 41)
     };
-    let (searched, _) = minimise(&f, lo, hi, n, p_ref);
+    // Same pose at the two references (identical conventions): nothing can beat 0.
+    let (searched, _) = if f(p_ref) == 0.0 {
+        (p_ref, 0.0)
+    } else {
+        minimise(&f, lo, hi, n, p_ref)
+    };
     let tolerance = if p_line.kind.is_rotational() {
         1e-2
     } else {
@@ -219,7 +228,8 @@ pub fn correspond(
         REFINE_POINTS,
         seed,
     );
-    let fine = |q: f64| objective(&moved(&fine_pred, &p_line, q - p_ref, sp), &fine_gt);
+    let fine_index = NearestIndex::new(&fine_gt).ok()?;
+    let fine = |q: f64| objective(&moved(&fine_pred, &p_line, q - p_ref, sp), &fine_index);
     let (mut p0, mut residual) = (searched, fine(searched));
     for c in candidates.into_iter().skip(1) {
         if (c - searched).abs() <= tolerance {

@@ -56,6 +56,8 @@ pub enum Align {
 pub struct CompareOptions {
     pub states: usize,
     pub points: usize,
+    /// Points per side for each moving part's own CD / F (its own, smaller surface).
+    pub part_points: usize,
     pub threshold: f64,
     pub align: Align,
     pub normalize: Normalize,
@@ -67,6 +69,7 @@ impl Default for CompareOptions {
         CompareOptions {
             states: 6,
             points: 100_000,
+            part_points: 20_000,
             threshold: 0.05,
             align: Align::None,
             normalize: Normalize::Gt,
@@ -101,7 +104,11 @@ impl std::fmt::Display for CompareError {
             CompareError::EmptySurface { state, gt } => write!(
                 f,
                 "{} has no surface at state {state}",
-                if *gt { "the ground truth" } else { "the prediction" }
+                if *gt {
+                    "the ground truth"
+                } else {
+                    "the prediction"
+                }
             ),
             CompareError::Nearest(e) => write!(f, "{e}"),
         }
@@ -151,7 +158,8 @@ impl MeanMetrics {
         if all.is_empty() {
             return None;
         }
-        let mean = |f: fn(&PointMetrics) -> f64| all.iter().map(|m| f(m)).sum::<f64>() / all.len() as f64;
+        let mean =
+            |f: fn(&PointMetrics) -> f64| all.iter().map(|m| f(m)).sum::<f64>() / all.len() as f64;
         Some(MeanMetrics {
             cd: mean(|m| m.cd),
             cd_squared_sum: mean(|m| m.cd_squared_sum),
@@ -274,8 +282,10 @@ pub fn compare_assets(
     if o.states == 0 {
         return Err(CompareError::Options("--states must be at least 1".into()));
     }
-    if o.points == 0 {
-        return Err(CompareError::Options("--points must be at least 1".into()));
+    if o.points == 0 || o.part_points == 0 {
+        return Err(CompareError::Options(
+            "--points and --part-points must be at least 1".into(),
+        ));
     }
     if !(o.threshold.is_finite() && o.threshold > 0.0) {
         return Err(CompareError::Options(
@@ -346,8 +356,12 @@ pub fn compare_assets(
     let mut joints = Vec::new();
     let mut correspondences = Vec::new();
     for (pj, gj, cost) in &pairs {
-        let pl = p.joint_line(&p.reference, pj.index).map(|l| p_frame.joint(&l));
-        let gl = g.joint_line(&g.reference, gj.index).map(|l| g_frame.joint(&l));
+        let pl = p
+            .joint_line(&p.reference, pj.index)
+            .map(|l| p_frame.joint(&l));
+        let gl = g
+            .joint_line(&g.reference, gj.index)
+            .map(|l| g_frame.joint(&l));
         let (Some(pl), Some(gl)) = (pl, gl) else {
             continue;
         };
@@ -574,7 +588,7 @@ impl Ctx<'_, '_> {
                         metrics: compare_surfaces(
                             &pm,
                             &gm,
-                            self.o.points,
+                            self.o.part_points,
                             self.o.seed,
                             self.o.threshold,
                         )

@@ -32,7 +32,7 @@ pub fn conventions() -> Value {
         "nearest": "exact nearest neighbours (kd-tree, bit-identical to brute force)",
         "states": "K states from each asset's reference (0 clamped into limits) to its farther declared limit, evenly spaced, all matched joints together, each asset in its own convention (FreeArt3D protocol); continuous joints: reference + 2*pi*k/K; unmatched joints stay at reference",
         "summary": "plain means over states of the per-state whole-surface metrics",
-        "parts": "CD/F on the surface each matched joint moves (its child subtree), per state and mean over states",
+        "parts": "CD/F on the surface each matched joint moves (its child subtree), with `options.part_points` points per side, per state and mean over states",
         "axis_error_rad": "angle between the axis lines, sign-invariant (min over +-axis), atan2 form, in [0, pi/2]",
         "axis_error_deg": "axis_error_rad in degrees",
         "pivot_error": "true distance between the two axis lines (parallel case: perpendicular component of the offset), comparison frame; null unless both joints are revolute/continuous",
@@ -151,13 +151,24 @@ fn state_rows(s: &mut String, states: &[StateResult], mean: Option<&MeanMetrics>
 pub fn to_text(c: &Comparison, pred: &Path, gt: &Path) -> String {
     let mut s = String::new();
     let o = &c.options;
-    let _ = writeln!(s, "compare {} (pred) vs {} (gt)", pred.display(), gt.display());
+    let _ = writeln!(
+        s,
+        "compare {} (pred) vs {} (gt)",
+        pred.display(),
+        gt.display()
+    );
     let _ = writeln!(
         s,
         "  normalize {} (1 unit = {:.6} GT asset units), align {}, {} states, {} points, F@{}",
-        serde_json::to_value(o.normalize).unwrap_or_default().as_str().unwrap_or("?"),
+        serde_json::to_value(o.normalize)
+            .unwrap_or_default()
+            .as_str()
+            .unwrap_or("?"),
         c.normalization.to_gt_asset_units,
-        serde_json::to_value(o.align).unwrap_or_default().as_str().unwrap_or("?"),
+        serde_json::to_value(o.align)
+            .unwrap_or_default()
+            .as_str()
+            .unwrap_or("?"),
         o.states,
         o.points,
         o.threshold
@@ -225,7 +236,11 @@ pub fn to_text(c: &Comparison, pred: &Path, gt: &Path) -> String {
                     "    convention: pred = {}gt {:+.4} (direction {}, zero offset {:+.4}); {travel}; residual {:.5}",
                     if k.direction < 0.0 { "-" } else { "" },
                     k.zero_offset,
-                    if k.direction < 0.0 { "reversed" } else { "same" },
+                    if k.direction < 0.0 {
+                        "reversed"
+                    } else {
+                        "same"
+                    },
                     k.zero_offset,
                     k.residual
                 );
