@@ -295,6 +295,7 @@ fn dishwasher_conventions_same_geometry_at_matching_states_different_declared_ra
 
 fn articheck(args: &[&std::ffi::OsStr]) -> (i32, String, String) {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_articheck"))
+        .arg("compare")
         .args(args)
         .output()
         .unwrap();
@@ -376,8 +377,7 @@ fn cli_single_pair_directories_and_bad_input() {
         vec![
             a.clone().into_os_string(),
             a.clone().into_os_string(),
-            os("--threshold"),
-            os("-1"),
+            os("--threshold=-1"),
         ],
     ] {
         let refs: Vec<&std::ffi::OsStr> = bad.iter().map(|a| a.as_os_str()).collect();
