@@ -420,10 +420,8 @@ pub fn compare_assets(
         for (s, &gv) in g_sched[i].1.iter().enumerate() {
             let mut v = c.map(gv, g_ref, ratio);
             if let Some((lo, hi)) = pj.limits.filter(|_| pj.kind != JointKind::Continuous) {
-                if v < lo - c.tolerance || v > hi + c.tolerance {
-                    if !unreachable.contains(&s) {
-                        unreachable.push(s);
-                    }
+                if (v < lo - c.tolerance || v > hi + c.tolerance) && !unreachable.contains(&s) {
+                    unreachable.push(s);
                 }
                 v = v.clamp(lo, hi);
             }
