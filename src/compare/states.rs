@@ -87,7 +87,7 @@ mod tests {
         let j = joint(JointKind::Revolute, Some((0.0, 1.0)));
         assert_eq!(
             protocol_values(&j, 0.0, 6),
-            vec![0.0, 0.2, 0.4, 0.6000000000000001, 0.8, 1.0]
+            vec![0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
         );
         // A range below zero: the reference is the upper limit, states run downwards.
         let j = joint(JointKind::Revolute, Some((-1.5, 0.0)));
