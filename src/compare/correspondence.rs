@@ -25,6 +25,25 @@
 //! reproduce each GT protocol state (flagging the ones outside the prediction's limits).
 //! Mimic followers of the joint are moved with it rigidly during the search (an
 //! approximation; the states themselves are always posed by full forward kinematics).
+//!
+//! **Worked case: PartNet dishwasher 12428** (tests/compare.rs), kitchen-models as prediction
+//! (door origin rpy −π/2, limits [0, π/2]) against gensim2 as GT (no origin rpy, limits
+//! [−π/2, 0]). Door pose = Rx(q − π/2) in the first and Rx(q) in the second, so
+//! `pred = gt + π/2`: same direction, zero offset π/2, GT travel [−π/2, 0] ↦ [0, π/2], the
+//! prediction's own travel. The references differ physically (kitchen q = 0 is closed,
+//! gensim2 q = 0 is open), so the protocol's "reference → far limit" states run closed→open in
+//! one file and open→closed in the other: protocol state k is physical state K−1−k, and only
+//! a middle state would coincide (none does for K = 6). Sampling each asset over its own
+//! range *lower → upper* instead would line up here, but only by accident of equal axis
+//! directions (a negated axis reverses it again), so the states are kept as published and
+//! the mismatch is measured and reported. Measured at 100k points, `--normalize gt`:
+//! protocol mean CD 0.0112, F 0.936 (moving part CD 0.120, F 0.33); at the physically
+//! matching states CD 0 and F 1 exactly (the posed vertices round to the same f32 values);
+//! axis error 0, pivot error 0, declared-range error π/2 at both ends. `--align rigid` is
+//! misled by the different state-0 poses (ICP turns the prediction 0.49°, pivot error
+//! becomes 0.0028), and `--normalize per-asset` normalises the closed and the open pose
+//! differently (pivot error 0.055): both are properties of those protocols, not of the
+//! assets.
 
 use crate::compare::articulated::{Articulated, MovableJoint};
 use crate::compare::frame::Frame;
