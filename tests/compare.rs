@@ -397,3 +397,62 @@ fn cli_single_pair_directories_and_bad_input() {
         "{err}"
     );
 }
+
+/// A shared asset against its calibrated copy (`articheck calibrate`, limits narrowed at the
+/// first contacts): same joints and geometry, so axis and pivot errors are 0 and the reference
+/// state is identical; the range error is exactly the calibration's change of the limits.
+#[test]
+fn calibrated_copy_differs_only_in_the_ranges() {
+    let Some(root) = common::shared_assets() else {
+        return;
+    };
+    let t = tempfile::tempdir().unwrap();
+    let src = root.join("kitchen-models/100154_box");
+    let dir = t.path().join("box");
+    std::fs::create_dir_all(dir.join("textured_objs")).unwrap();
+    for e in std::fs::read_dir(src.join("textured_objs")).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), dir.join("textured_objs").join(e.file_name())).unwrap();
+    }
+    std::fs::copy(src.join("mobility.urdf"), dir.join("mobility.urdf")).unwrap();
+    let (orig, cal) = (dir.join("mobility.urdf"), dir.join("calibrated.urdf"));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_articheck"))
+        .arg("calibrate")
+        .arg(&orig)
+        .arg("-o")
+        .arg(&cal)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let c = compare(&cal, &orig, &opts(3, 5_000, Normalize::Gt));
+    let (ca, oa) = (load(&cal), load(&orig));
+    let limits = |a: &Asset, name: &str| {
+        a.kinematics
+            .as_ref()
+            .unwrap()
+            .joint(name)
+            .unwrap()
+            .limits
+            .unwrap()
+    };
+    let mut changed = 0;
+    for j in &c.joints {
+        assert_eq!(j.pred, j.gt);
+        assert_eq!(j.axis_error_rad, Some(0.0));
+        assert_eq!(j.pivot_error, Some(0.0));
+        let (p, g) = (limits(&ca, &j.pred), limits(&oa, &j.gt));
+        let r = j.range_error.unwrap();
+        assert!(
+            (r.lower - (p.0 - g.0).abs()).abs() < 1e-12
+                && (r.upper - (p.1 - g.1).abs()).abs() < 1e-12
+        );
+        changed += (r.sum > 0.0) as usize;
+    }
+    assert!(changed > 0, "calibration changed no limit");
+    assert_eq!(c.states[0].whole.cd, 0.0);
+    assert_eq!(c.states[0].whole.fscore, 1.0);
+}
