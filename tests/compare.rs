@@ -188,6 +188,18 @@ fn prismatic_pivot_is_null_not_zero() {
     assert_eq!(c.joints[0].pivot_error, None);
     let v = report::to_json(&c, &pred, &gt);
     assert_eq!(v["schema"], "articheck.compare/1");
+    assert_eq!(v["matching"]["pairs"][0]["pred"], "hinge");
+    for k in [
+        "states",
+        "joints",
+        "parts",
+        "summary",
+        "conventions",
+        "normalization",
+        "alignment",
+    ] {
+        assert!(!v[k].is_null(), "{k}");
+    }
     let j = &v["joints"][0];
     assert!(j["pivot_error"].is_null() && j["pivot_error_asset"].is_null());
     assert_eq!(j["axis_error_deg"], 0.0);

@@ -256,9 +256,17 @@ pub struct Comparison {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PairReport {
+    pub pred: String,
+    pub gt: String,
+    /// Swept-centroid distance (comparison frame).
+    pub cost: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MatchingReport {
     pub method: &'static str,
-    pub pairs: Vec<(String, String, f64)>,
+    pub pairs: Vec<PairReport>,
     pub unmatched_pred: Vec<String>,
     pub unmatched_gt: Vec<String>,
     pub pred_movable: usize,
@@ -480,12 +488,10 @@ fn matching_report(m: &Matching, p: &Articulated, g: &Articulated) -> MatchingRe
         pairs: m
             .pairs
             .iter()
-            .map(|x| {
-                (
-                    p.movable[x.pred].name.clone(),
-                    g.movable[x.gt].name.clone(),
-                    x.cost,
-                )
+            .map(|x| PairReport {
+                pred: p.movable[x.pred].name.clone(),
+                gt: g.movable[x.gt].name.clone(),
+                cost: x.cost,
             })
             .collect(),
         unmatched_pred: m
