@@ -353,12 +353,17 @@ impl World {
             }
             let (po, pi) = (w.poses[outer]?, w.poses[inner]?);
             let stride = si.vertices.len().div_ceil(samples.max(1)).max(1);
+            let bounds = so.shape.compute_aabb(&po);
             Some(
                 si.vertices
                     .iter()
                     .step_by(stride)
                     .map(|v| {
                         let p = pi * *v;
+                        // Outside the box is outside the mesh: no projection needed.
+                        if !bounds.contains_local_point(p) {
+                            return 0.0;
+                        }
                         let proj = so.shape.project_point(&po, p, false);
                         if proj.is_inside {
                             (proj.point - p).length()
