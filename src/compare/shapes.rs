@@ -3,51 +3,8 @@
 
 use crate::mesh::TriMesh;
 use glam::Vec3;
-use std::f64::consts::PI;
 
-/// A UV sphere centred at the origin: `stacks` latitude bands, `slices` longitude sectors,
-/// `2 * slices * (stacks - 1)` triangles. Vertices lie exactly on the sphere (to f32), so the
-/// surface is inscribed: its area is slightly below 4πr².
-pub fn uv_sphere(radius: f32, stacks: u32, slices: u32) -> TriMesh {
-    let (stacks, slices) = (stacks.max(2), slices.max(3));
-    let mut vertices = vec![Vec3::new(0.0, 0.0, radius)];
-    for i in 1..stacks {
-        let theta = PI * i as f64 / stacks as f64;
-        for j in 0..slices {
-            let phi = 2.0 * PI * j as f64 / slices as f64;
-            let v = [
-                theta.sin() * phi.cos(),
-                theta.sin() * phi.sin(),
-                theta.cos(),
-            ];
-            vertices.push(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32) * radius);
-        }
-    }
-    vertices.push(Vec3::new(0.0, 0.0, -radius));
-    let ring = |i: u32, j: u32| 1 + (i - 1) * slices + j % slices;
-    let south = vertices.len() as u32 - 1;
-    let mut triangles = Vec::new();
-    for j in 0..slices {
-        triangles.push([0, ring(1, j), ring(1, j + 1)]);
-        triangles.push([south, ring(stacks - 1, j + 1), ring(stacks - 1, j)]);
-    }
-    for i in 1..stacks - 1 {
-        for j in 0..slices {
-            let (a, b, c, d) = (
-                ring(i, j),
-                ring(i, j + 1),
-                ring(i + 1, j),
-                ring(i + 1, j + 1),
-            );
-            triangles.push([a, c, d]);
-            triangles.push([a, d, b]);
-        }
-    }
-    TriMesh {
-        vertices,
-        triangles,
-    }
-}
+pub use crate::mesh::primitive::uv_sphere;
 
 /// The unit square `[0,1]²` at height `z`, normal +z, as two triangles.
 pub fn unit_square_plate(z: f32) -> TriMesh {
@@ -105,6 +62,6 @@ mod tests {
         assert!((subdivided_square_plate(0.5, 4).area() - 1.0).abs() < 1e-6);
         let s = uv_sphere(1.0, 64, 128);
         assert_eq!(s.triangle_count(), 2 * 128 * 63);
-        assert!((s.area() - 4.0 * PI).abs() < 0.01);
+        assert!((s.area() - 4.0 * std::f64::consts::PI).abs() < 0.01);
     }
 }

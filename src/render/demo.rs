@@ -44,44 +44,8 @@ pub fn box_mesh(lo: Vec3, hi: Vec3) -> TriMesh {
 /// A UV sphere with `2 · segments · (rings − 1)` triangles (poles are fans), outward winding.
 /// `segments = 1000, rings = 500` gives about one million triangles.
 pub fn uv_sphere(center: Vec3, radius: f32, segments: u32, rings: u32) -> TriMesh {
-    let (segments, rings) = (segments.max(3), rings.max(2));
-    let mut vertices = vec![center + Vec3::Z * radius];
-    for r in 1..rings {
-        let theta = std::f32::consts::PI * r as f32 / rings as f32;
-        for s in 0..segments {
-            let phi = std::f32::consts::TAU * s as f32 / segments as f32;
-            let dir = Vec3::new(
-                theta.sin() * phi.cos(),
-                theta.sin() * phi.sin(),
-                theta.cos(),
-            );
-            vertices.push(center + dir * radius);
-        }
-    }
-    vertices.push(center - Vec3::Z * radius);
-    let ring = |r: u32, s: u32| 1 + (r - 1) * segments + s % segments;
-    let south = vertices.len() as u32 - 1;
-    let mut triangles = Vec::new();
-    for s in 0..segments {
-        triangles.push([0, ring(1, s), ring(1, s + 1)]);
-        triangles.push([south, ring(rings - 1, s + 1), ring(rings - 1, s)]);
-    }
-    for r in 1..rings - 1 {
-        for s in 0..segments {
-            let (a, b, c, d) = (
-                ring(r, s),
-                ring(r, s + 1),
-                ring(r + 1, s),
-                ring(r + 1, s + 1),
-            );
-            triangles.push([a, c, d]);
-            triangles.push([a, d, b]);
-        }
-    }
-    TriMesh {
-        vertices,
-        triangles,
-    }
+    crate::mesh::primitive::uv_sphere(radius, rings, segments)
+        .transformed(&glam::Affine3A::from_translation(center))
 }
 
 /// A 0.4 × 0.6 × 0.8 m cabinet (front facing +X) with its door swung open by

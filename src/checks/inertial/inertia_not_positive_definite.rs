@@ -1,4 +1,4 @@
-use super::{principal_moments, tensor};
+use super::{finite_tensors, severity_on};
 use crate::checks::prelude::*;
 
 pub static RULE: Rule = Rule {
@@ -12,26 +12,10 @@ pub static RULE: Rule = Rule {
 };
 
 pub fn run(asset: &Asset, out: &mut Sink) {
-    let Some(robot) = &asset.robot else { return };
-    for (li, link) in robot.links.iter().enumerate() {
-        let Some((inertial, values)) = link
-            .inertial
-            .as_ref()
-            .and_then(|i| i.inertia.map(|v| (i, v)))
-        else {
-            continue;
-        };
-        if !values.iter().all(|v| v.is_finite()) {
-            continue; // U007
-        }
-        let e = principal_moments(&tensor(&values));
+    for (li, link, inertial, e) in finite_tensors(asset) {
         let scale = e[2].abs().max(f64::MIN_POSITIVE);
         if e[0] <= scale * 1e-12 {
-            let severity = if is_jointed_link(asset, li) {
-                RULE.severity
-            } else {
-                Severity::Warning
-            };
+            let severity = severity_on(asset, li, RULE.severity);
             out.emit_with_severity(&RULE, severity, Subject::Link(link.name.clone()), Some(inertial.span), format!("inertia of link `{}` is not positive definite: principal moments {:.3e}, {:.3e}, {:.3e}", link.name, e[0], e[1], e[2]), None);
         }
     }

@@ -1,4 +1,4 @@
-use super::{principal_moments, tensor};
+use super::{finite_tensors, severity_on};
 use crate::checks::prelude::*;
 
 pub static RULE: Rule = Rule {
@@ -12,29 +12,13 @@ pub static RULE: Rule = Rule {
 };
 
 pub fn run(asset: &Asset, out: &mut Sink) {
-    let Some(robot) = &asset.robot else { return };
-    for (li, link) in robot.links.iter().enumerate() {
-        let Some((inertial, values)) = link
-            .inertial
-            .as_ref()
-            .and_then(|i| i.inertia.map(|v| (i, v)))
-        else {
-            continue;
-        };
-        if !values.iter().all(|v| v.is_finite()) {
-            continue;
-        }
-        let e = principal_moments(&tensor(&values));
+    for (li, link, inertial, e) in finite_tensors(asset) {
         if e[0] <= 0.0 {
             continue; // I003 explains it
         }
         // Relative slack: exporters round, and thin plates sit exactly on A + B = C.
         if e[0] + e[1] < e[2] * (1.0 - 1e-6) {
-            let severity = if is_jointed_link(asset, li) {
-                RULE.severity
-            } else {
-                Severity::Warning
-            };
+            let severity = severity_on(asset, li, RULE.severity);
             out.emit_with_severity(&RULE, severity, Subject::Link(link.name.clone()), Some(inertial.span), format!("inertia of link `{}` violates A + B ≥ C: principal moments {:.4e} + {:.4e} < {:.4e}", link.name, e[0], e[1], e[2]), None);
         }
     }

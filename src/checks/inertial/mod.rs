@@ -6,7 +6,36 @@ pub mod mass_as_attribute;
 pub mod mass_missing;
 pub mod mass_non_positive;
 
+use crate::checks::Severity;
+use crate::model::Asset;
+use crate::model::urdf::{Inertial, Link};
 use glam::{DMat3, DVec3};
+
+/// Links whose inertia tensor is given with finite values (non-finite ones are
+/// U007's), with their principal moments in ascending order.
+pub fn finite_tensors(asset: &Asset) -> impl Iterator<Item = (usize, &Link, &Inertial, [f64; 3])> {
+    asset
+        .robot
+        .iter()
+        .flat_map(|r| r.links.iter().enumerate())
+        .filter_map(|(li, link)| {
+            let inertial = link.inertial.as_ref()?;
+            let values = inertial
+                .inertia
+                .filter(|v| v.iter().all(|x| x.is_finite()))?;
+            Some((li, link, inertial, principal_moments(&tensor(&values))))
+        })
+}
+
+/// A physics defect is the rule's severity on the child of a moving joint and a
+/// warning on a link welded by a fixed joint (simulators merge those into the parent).
+pub fn severity_on(asset: &Asset, link: usize, rule: Severity) -> Severity {
+    if crate::checks::helpers::is_jointed_link(asset, link) {
+        rule
+    } else {
+        Severity::Warning
+    }
+}
 
 /// The symmetric inertia tensor from URDF's `[ixx, ixy, ixz, iyy, iyz, izz]`.
 pub fn tensor(i: &[f64; 6]) -> DMat3 {
