@@ -3,8 +3,8 @@
 use crate::checks::{self, Severity};
 use crate::model::LoadOptions;
 use crate::model::package::PackageMap;
-use crate::pipeline::{self, CheckOptions};
-use crate::report::{self, Gate, Status};
+use crate::pipeline::CheckOptions;
+use crate::report::{self, Gate};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -49,13 +49,55 @@ pub enum Command {
         #[arg(long)]
         list: bool,
     },
+    /// Combine the JSONL outputs of shards (`check --shard K/N --jsonl FILE`)
+    /// into one report, deduplicated by asset path and ordered by path.
+    Merge(MergeArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions {
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+}
+
+#[derive(clap::Args, Debug)]
+pub struct MergeArgs {
+    /// JSONL files written by `check --jsonl`.
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Format::Json)]
+    pub format: Format,
+    /// Write the report to FILE instead of standard output.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
 }
 
 #[derive(clap::Args, Debug)]
 pub struct CheckArgs {
     /// URDF files or directories.
-    #[arg(required = true)]
+    #[arg(required_unless_present = "from_list")]
     pub paths: Vec<PathBuf>,
+    /// Also check the paths listed in FILE (one a line, `#` comments;
+    /// relative paths are relative to FILE's folder).
+    #[arg(long, value_name = "FILE")]
+    pub from_list: Option<PathBuf>,
+    /// Assets checked at once [default: the number of cores].
+    #[arg(short, long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Check only shard K of N (0-based K, 0 <= K < N), chosen by hashing each
+    /// asset's path relative to the directory given: `--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<crate::batch::shard::Shard>,
+    /// Stream one JSON line per asset to FILE as each finishes.
+    #[arg(long, value_name = "FILE")]
+    pub jsonl: Option<PathBuf>,
+    /// With --jsonl: skip assets already in FILE with the same content hash
+    /// (URDF + meshes) and settings; append the rest.
+    #[arg(long, requires = "jsonl")]
+    pub resume: bool,
+    /// Give up on an asset after SECS seconds (recorded as `error: timeout`;
+    /// its thread is abandoned, not killed).
+    #[arg(long, value_name = "SECS")]
+    pub timeout: Option<f64>,
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
     /// Skip the collision sweep (static checks only).
@@ -109,6 +151,22 @@ pub struct CalibrateArgs {
 pub enum Format {
     Text,
     Json,
+    /// JUnit XML (GitLab, Jenkins): a testsuite per asset, a testcase per rule.
+    Junit,
+    /// SARIF 2.1.0 (GitHub code scanning).
+    Sarif,
+}
+
+impl Format {
+    fn batch(self) -> crate::batch::output::Format {
+        use crate::batch::output::Format as F;
+        match self {
+            Format::Text => F::Text,
+            Format::Json => F::Json,
+            Format::Junit => F::Junit,
+            Format::Sarif => F::Sarif,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -137,6 +195,12 @@ pub fn run(cli: Cli) -> i32 {
             seed,
             list,
         } => gen_scenarios(kind.as_deref(), out, seed, list),
+        Command::Merge(args) => merge(args),
+        Command::Completions { shell } => {
+            let mut cmd = <Cli as clap::CommandFactory>::command();
+            clap_complete::generate(shell, &mut cmd, "articheck", &mut std::io::stdout());
+            EXIT_PASS
+        }
     }
 }
 
@@ -145,7 +209,18 @@ fn use_color() -> bool {
 }
 
 fn check(args: CheckArgs) -> i32 {
-    let files = match pipeline::collect_urdfs(&args.paths) {
+    use crate::batch::{drive, isolate, jsonl, listing, output, progress::Progress, runner};
+    let mut paths = args.paths.clone();
+    if let Some(list) = &args.from_list {
+        match listing::read_list(list) {
+            Ok(p) => paths.extend(p),
+            Err(e) => {
+                eprintln!("articheck: {e}");
+                return EXIT_USAGE;
+            }
+        }
+    }
+    let mut items = match listing::collect(&paths) {
         Ok(f) if f.is_empty() => {
             eprintln!("articheck: no .urdf files found under the given paths");
             return EXIT_USAGE;
@@ -156,7 +231,22 @@ fn check(args: CheckArgs) -> i32 {
             return EXIT_USAGE;
         }
     };
-    let options = CheckOptions {
+    if let Some(shard) = args.shard {
+        items.retain(|i| shard.contains(&i.key));
+    }
+    if args.jobs == Some(0) {
+        eprintln!("articheck: --jobs must be at least 1");
+        return EXIT_USAGE;
+    }
+    let timeout = match args.timeout {
+        None => None,
+        Some(t) if t > 0.0 && t.is_finite() => Some(std::time::Duration::from_secs_f64(t)),
+        Some(t) => {
+            eprintln!("articheck: --timeout must be a positive number of seconds, got {t}");
+            return EXIT_USAGE;
+        }
+    };
+    let check_options = CheckOptions {
         load: LoadOptions {
             packages: PackageMap::from_env(args.packages.clone()),
             sandbox: args.sandbox,
@@ -174,53 +264,137 @@ fn check(args: CheckArgs) -> i32 {
             ..Default::default()
         }),
     };
-    let reports: Vec<_> = files
-        .iter()
-        .map(|f| pipeline::check_file(f, &options))
-        .collect();
-    let rendered = match args.format {
-        Format::Json => report::json::render(&reports),
-        Format::Text => {
-            let style = report::text::Style {
-                color: args.output.is_none() && use_color(),
-                snippets: true,
-            };
-            let line = |p: &std::path::Path, n: usize| {
-                std::fs::read_to_string(p)
-                    .ok()
-                    .and_then(|t| t.lines().nth(n - 1).map(str::to_string))
-            };
-            let mut s = String::new();
-            for r in reports
-                .iter()
-                .filter(|r| !args.quiet || r.status != Status::Pass)
-            {
-                s.push_str(&report::text::render(r, style, &line));
+    let mut options = runner::BatchOptions::new(check_options);
+    if let Some(j) = args.jobs {
+        options.jobs = j;
+    }
+    options.timeout = timeout;
+    let mut writer = None;
+    if let Some(path) = &args.jsonl {
+        if args.resume && path.exists() {
+            match jsonl::read(path) {
+                Ok((records, _)) => {
+                    options.prior = records
+                        .into_iter()
+                        .map(|r| (r.view.asset.clone(), r))
+                        .collect();
+                }
+                Err(e) => {
+                    eprintln!("articheck: cannot read {}: {e}", path.display());
+                    return EXIT_USAGE;
+                }
             }
-            s.push_str(&report::text::summary(&reports));
-            s
+        }
+        match jsonl::Writer::open(path, args.resume) {
+            Ok(w) => writer = Some(w),
+            Err(e) => {
+                eprintln!("articheck: cannot write {}: {e}", path.display());
+                return EXIT_USAGE;
+            }
+        }
+    }
+    let text = output::TextOptions {
+        style: report::text::Style {
+            color: args.output.is_none() && use_color(),
+            snippets: true,
+        },
+        only_failures: args.quiet,
+    };
+    let progress = if items.len() > 1 || args.quiet {
+        Progress::auto(items.len(), args.quiet)
+    } else {
+        Progress::Silent
+    };
+    let checker = isolate::default_checker();
+    let started = std::time::Instant::now();
+    let result = match &args.output {
+        Some(p) => output::AtomicFile::create(p).and_then(|f| {
+            let outs = drive::Outputs {
+                format: args.format.batch(),
+                text,
+                report: f,
+                jsonl: writer.as_mut(),
+                progress: &progress,
+            };
+            let (summary, f) = drive::drive(&items, &options, &checker, outs)?;
+            f.commit()?;
+            Ok(summary)
+        }),
+        None => {
+            let outs = drive::Outputs {
+                format: args.format.batch(),
+                text,
+                report: std::io::stdout().lock(),
+                jsonl: writer.as_mut(),
+                progress: &progress,
+            };
+            drive::drive(&items, &options, &checker, outs).map(|(s, _)| s)
         }
     };
-    if let Err(e) = emit(&rendered, args.output.as_ref()) {
-        eprintln!("articheck: cannot write the report: {e}");
-        return EXIT_USAGE;
+    let summary = match result {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("articheck: cannot write the report: {e}");
+            return EXIT_USAGE;
+        }
+    };
+    if args.format != Format::Text || args.output.is_some() {
+        if !args.quiet || summary.failures() > 0 {
+            eprint!("{}", summary.table(started.elapsed().as_secs_f64()));
+        }
+    } else if !args.quiet && items.len() > 1 {
+        let secs = started.elapsed().as_secs_f64();
+        eprintln!(
+            "{:.1} s, {:.0} assets/min",
+            secs,
+            (summary.assets - summary.resumed) as f64 / secs.max(1e-9) * 60.0
+        );
     }
-    if reports.iter().any(|r| r.status != Status::Pass) {
+    if summary.failures() > 0 {
         EXIT_FAIL
     } else {
         EXIT_PASS
     }
 }
 
-fn emit(text: &str, output: Option<&PathBuf>) -> std::io::Result<()> {
-    match output {
-        Some(p) => crate::fsutil::write_atomic(p, text.as_bytes()),
-        None => {
-            let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes())?;
-            out.flush()
+fn merge(args: MergeArgs) -> i32 {
+    use crate::batch::{merge, output};
+    let (records, bad) = match merge::merge(&args.inputs) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("articheck: {e}");
+            return EXIT_USAGE;
+        }
+    };
+    if bad > 0 {
+        eprintln!("articheck: skipped {bad} unreadable line(s)");
+    }
+    let result = match &args.output {
+        Some(p) => output::AtomicFile::create(p).and_then(|f| {
+            let (summary, f) = render_merged(&records, args.format, f)?;
+            f.commit()?;
+            Ok(summary)
+        }),
+        None => render_merged(&records, args.format, std::io::stdout().lock()).map(|(s, _)| s),
+    };
+    match result {
+        Ok(s) if s.failures() > 0 => EXIT_FAIL,
+        Ok(_) => EXIT_PASS,
+        Err(e) => {
+            eprintln!("articheck: cannot write the report: {e}");
+            EXIT_USAGE
         }
     }
+}
+
+fn render_merged<W: Write>(
+    records: &[crate::batch::record::Record],
+    format: Format,
+    out: W,
+) -> std::io::Result<(crate::batch::summary::Summary, W)> {
+    let mut w = out;
+    let summary = crate::batch::merge::render(records, format.batch(), &mut w)?;
+    Ok((summary, w))
 }
 
 fn calibrate(args: CalibrateArgs) -> i32 {

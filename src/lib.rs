@@ -3,6 +3,7 @@
 //! Data flows one way: [`model`] loads a URDF and its meshes into an [`model::Asset`],
 //! [`checks`] diagnose it, [`report`] renders the findings for people and machines.
 
+pub mod batch;
 pub mod checks;
 pub mod cli;
 pub mod compare;

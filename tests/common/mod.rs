@@ -22,3 +22,39 @@ pub fn shared_assets() -> Option<PathBuf> {
     );
     None
 }
+
+/// Writes `n` small two-box cabinets (a carcass box and a hinged door box,
+/// sizes varied by index) as `dir/cab_NNNN/cab_NNNN.urdf`; returns the URDFs.
+#[allow(dead_code)]
+pub fn small_cabinets(dir: &std::path::Path, n: usize) -> Vec<PathBuf> {
+    use articheck::scenario::builder::{AssetSpec, Cuboid, JointSpec};
+    use glam::DVec3;
+    (0..n)
+        .map(|i| {
+            let s = 1.0 + (i % 7) as f64 * 0.1;
+            let name = format!("cab_{i:04}");
+            let mut spec = AssetSpec {
+                name: name.clone(),
+                ..Default::default()
+            };
+            spec.link(
+                "body",
+                vec![Cuboid::new(DVec3::ZERO, DVec3::new(0.6, 0.5, 0.8) * s)],
+            );
+            spec.link(
+                "door",
+                vec![Cuboid::new(
+                    DVec3::new(0.0, -0.03, 0.0) * s,
+                    DVec3::new(0.6, -0.01, 0.8) * s,
+                )],
+            );
+            spec.joint(
+                JointSpec::new("hinge", "revolute", "body", "door")
+                    .axis(DVec3::Z)
+                    .limits(0.0, 1.5),
+            );
+            spec.write(&dir.join(&name), &serde_json::json!({}))
+                .expect("write a generated cabinet")
+        })
+        .collect()
+}
