@@ -35,7 +35,9 @@ fn bench(c: &mut Criterion) {
             g.bench_function(format!("{label}/jobs_{jobs}"), |b| {
                 b.iter(|| {
                     let mut n = 0;
-                    runner::run(&items, &options, &checker, &|_, _| String::new(), |_| n += 1);
+                    runner::run(&items, &options, &checker, &|_, _| String::new(), |_| {
+                        n += 1
+                    });
                     assert_eq!(n, items.len());
                 })
             });

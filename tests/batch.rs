@@ -42,7 +42,9 @@ fn run_batch(items: &[Item], options: &BatchOptions, checker: &Checker) -> Vec<R
     runner::run(items, options, checker, &|_, _| String::new(), |o| {
         out[o.index] = Some(o.record);
     });
-    out.into_iter().map(|r| r.expect("every asset reported")).collect()
+    out.into_iter()
+        .map(|r| r.expect("every asset reported"))
+        .collect()
 }
 
 fn same_as_alone(items: &[Item], check: CheckOptions) {
@@ -113,12 +115,13 @@ fn shards_partition_the_set() {
     let mut reversed = items.clone();
     reversed.reverse();
     let shard = Shard { index: 1, count: 3 };
-    let a: BTreeSet<_> = items.iter().filter(|i| shard.contains(&i.key)).collect();
-    let b: BTreeSet<_> = reversed.iter().filter(|i| shard.contains(&i.key)).collect();
-    assert_eq!(
-        a.iter().map(|i| &i.key).collect::<Vec<_>>(),
-        b.iter().map(|i| &i.key).collect::<Vec<_>>()
-    );
+    let pick = |v: &[Item]| -> BTreeSet<String> {
+        v.iter()
+            .filter(|i| shard.contains(&i.key))
+            .map(|i| i.key.clone())
+            .collect()
+    };
+    assert_eq!(pick(&items), pick(&reversed));
     // Keys do not depend on where the directory is.
     let moved = listing::collect(&[dir.path().join(".")]).unwrap();
     assert_eq!(
@@ -130,7 +133,12 @@ fn shards_partition_the_set() {
 fn assets_of(json_text: &str) -> Vec<Value> {
     let doc: Value = serde_json::from_str(json_text).expect("valid JSON report");
     assert_eq!(doc["schema"], "articheck.report/1");
-    doc["assets"].as_array().unwrap().iter().map(untimed).collect()
+    doc["assets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(untimed)
+        .collect()
 }
 
 #[test]
@@ -140,7 +148,15 @@ fn merge_of_shards_equals_unsharded_run() {
     common::small_cabinets(&assets, 60);
     articheck::scenario::generate("broken", &assets, 0).unwrap();
     let whole = bin()
-        .args(["check", "--no-sweep", "--format", "json", "--quiet", "-j", "2"])
+        .args([
+            "check",
+            "--no-sweep",
+            "--format",
+            "json",
+            "--quiet",
+            "-j",
+            "2",
+        ])
         .arg(&assets)
         .output()
         .unwrap();
@@ -162,7 +178,10 @@ fn merge_of_shards_equals_unsharded_run() {
             .unwrap();
         assert!(out.status.code().is_some_and(|c| c <= 1));
         let lines = std::fs::read_to_string(&jsonl).unwrap().lines().count();
-        assert_eq!(lines, assets_of(&String::from_utf8(out.stdout).unwrap()).len());
+        assert_eq!(
+            lines,
+            assets_of(&String::from_utf8(out.stdout).unwrap()).len()
+        );
         counts += lines;
         shard_files.push(jsonl);
     }
@@ -195,7 +214,10 @@ fn panics_and_hangs_are_contained() {
     let by_name: BTreeMap<String, &Record> = records
         .iter()
         .map(|r| {
-            let name = Path::new(&r.view.asset).file_stem().unwrap().to_string_lossy();
+            let name = Path::new(&r.view.asset)
+                .file_stem()
+                .unwrap()
+                .to_string_lossy();
             (name.into_owned(), r)
         })
         .collect();
@@ -241,7 +263,11 @@ fn resume_skips_unchanged_assets() {
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
     assert_eq!(first.len(), 12);
-    assert!(first.iter().all(|v| v["hash"].as_str().is_some_and(|h| h.len() == 64)));
+    assert!(
+        first
+            .iter()
+            .all(|v| v["hash"].as_str().is_some_and(|h| h.len() == 64))
+    );
     // Change one mesh: only that asset is checked again.
     let mesh = urdfs[5].parent().unwrap().join("meshes/door.obj");
     let mut text = std::fs::read_to_string(&mesh).unwrap();
@@ -257,7 +283,9 @@ fn resume_skips_unchanged_assets() {
     assert_eq!(report["assets"].as_array().unwrap().len(), 12);
     // Different settings: nothing reused.
     let out = bin()
-        .args(["check", "--format", "json", "--quiet", "--resume", "--jsonl"])
+        .args([
+            "check", "--format", "json", "--quiet", "--resume", "--jsonl",
+        ])
         .arg(&jsonl)
         .arg(&urdfs[0])
         .output()
@@ -270,7 +298,8 @@ fn ci_assets(dir: &Path) -> PathBuf {
     let assets = dir.join("assets");
     common::small_cabinets(&assets, 5);
     articheck::scenario::generate("broken", &assets, 0).unwrap();
-    std::fs::write(assets.join("unreadable.urdf"), [0xff, 0xfe, 0x00, 0x01]).unwrap();
+    // A dangling link: listed, but cannot be read (status `error`).
+    std::os::unix::fs::symlink(dir.join("nowhere.urdf"), assets.join("unreadable.urdf")).unwrap();
     assets
 }
 
@@ -306,7 +335,11 @@ fn sarif_validates_against_the_2_1_0_schema() {
             .unwrap();
         assert!(uri.starts_with("assets/"), "relative uri: {uri}");
     }
-    assert!(results.iter().any(|r| r["locations"][0]["physicalLocation"]["region"]["startLine"].as_u64() > Some(1)));
+    assert!(
+        results.iter().any(
+            |r| r["locations"][0]["physicalLocation"]["region"]["startLine"].as_u64() > Some(1)
+        )
+    );
     let _ = assets;
 }
 
@@ -316,11 +349,9 @@ fn sarif_validates_against_the_2_1_0_schema() {
 fn validate_junit(xml: &str) -> Result<(), String> {
     let doc = roxmltree::Document::parse(xml).map_err(|e| e.to_string())?;
     let root = doc.root_element();
-    let elements = |n: roxmltree::Node<'_, '_>| {
-        n.children()
-            .filter(|c| c.is_element())
-            .collect::<Vec<_>>()
-    };
+    fn elements<'a, 'i>(n: roxmltree::Node<'a, 'i>) -> Vec<roxmltree::Node<'a, 'i>> {
+        n.children().filter(|c| c.is_element()).collect()
+    }
     let int = |n: roxmltree::Node<'_, '_>, a: &str| -> Result<u64, String> {
         n.attribute(a)
             .ok_or(format!("<{}> lacks {a}", n.tag_name().name()))?
@@ -370,7 +401,9 @@ fn validate_junit(xml: &str) -> Result<(), String> {
                     seen_case = true;
                     n += 1;
                     child.attribute("name").ok_or("testcase without name")?;
-                    child.attribute("classname").ok_or("testcase without classname")?;
+                    child
+                        .attribute("classname")
+                        .ok_or("testcase without classname")?;
                     decimal(child, "time")?;
                     let kids = elements(child);
                     let outcome: Vec<_> = kids
@@ -384,7 +417,8 @@ fn validate_junit(xml: &str) -> Result<(), String> {
                         match k.tag_name().name() {
                             "failure" | "error" => {
                                 k.attribute("type").ok_or("failure/error without type")?;
-                                k.attribute("message").ok_or("failure/error without message")?;
+                                k.attribute("message")
+                                    .ok_or("failure/error without message")?;
                                 if k.tag_name().name() == "failure" {
                                     f += 1
                                 } else {
@@ -416,7 +450,15 @@ fn junit_validates_against_the_xsd() {
     // The XSD shipped as test data declares what validate_junit enforces.
     let xsd = include_str!("data/junit.xsd");
     roxmltree::Document::parse(xsd).expect("the XSD is XML");
-    for required in ["testsuites", "testsuite", "testcase", "failure", "error", "skipped", "properties"] {
+    for required in [
+        "testsuites",
+        "testsuite",
+        "testcase",
+        "failure",
+        "error",
+        "skipped",
+        "properties",
+    ] {
         assert!(xsd.contains(&format!("name=\"{required}\"")), "{required}");
     }
     let dir = tempfile::tempdir().unwrap();
@@ -427,7 +469,11 @@ fn junit_validates_against_the_xsd() {
         if !sweep {
             c.arg("--no-sweep");
         }
-        let target = if sweep { assets.join("cab_0000") } else { assets.clone() };
+        let target = if sweep {
+            assets.join("cab_0000")
+        } else {
+            assets.clone()
+        };
         let out = c.arg(&target).output().unwrap();
         let xml = String::from_utf8(out.stdout).unwrap();
         validate_junit(&xml).unwrap_or_else(|e| panic!("JUnit invalid: {e}\n{xml}"));
@@ -462,7 +508,9 @@ fn from_list_progress_lines_and_completions() {
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.contains("[2/2] PASS"), "{err}");
     let stdout = String::from_utf8(out.stdout).unwrap();
-    assert!(stdout.contains("cab_0000") && stdout.contains("cab_0002") && !stdout.contains("cab_0001"));
+    assert!(
+        stdout.contains("cab_0000") && stdout.contains("cab_0002") && !stdout.contains("cab_0001")
+    );
     assert!(!stdout.contains('\x1b'), "no colour off a terminal");
     for shell in ["bash", "zsh", "fish"] {
         let out = bin().args(["completions", shell]).output().unwrap();
@@ -471,7 +519,11 @@ fn from_list_progress_lines_and_completions() {
         assert!(s.contains("articheck") && s.contains("merge"), "{shell}");
     }
     let v = bin().arg("--version").output().unwrap();
-    assert!(String::from_utf8(v.stdout).unwrap().starts_with("articheck "));
+    assert!(
+        String::from_utf8(v.stdout)
+            .unwrap()
+            .starts_with("articheck ")
+    );
 }
 
 /// Peak RSS of a child process that checks `n` generated cabinets.
@@ -541,5 +593,8 @@ fn memory_stays_flat() {
     eprintln!("peak RSS: 4 assets {small} kB, 400 assets {big} kB");
     // Generous: 100x the assets may add at most 32 MiB (allocator slack, the
     // summary), far below what keeping every asset's meshes would take.
-    assert!(big < small + 32 * 1024, "4 assets: {small} kB, 400: {big} kB");
+    assert!(
+        big < small + 32 * 1024,
+        "4 assets: {small} kB, 400: {big} kB"
+    );
 }

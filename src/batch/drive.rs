@@ -46,12 +46,14 @@ pub fn drive<W: Write>(
             return;
         }
         if let Some(j) = out.jsonl.as_deref_mut()
+            && !o.resumed
             && let Err(e) = j.write(&o.record)
         {
             first_error = Some(e);
             return;
         }
-        if let Err(e) = ordered.push(o.index, o.rendered) {
+        let progress = out.progress;
+        if let Err(e) = progress.suspend(|| ordered.push(o.index, o.rendered)) {
             first_error = Some(e);
         }
     });

@@ -146,9 +146,17 @@ mod tests {
 
     #[test]
     fn panic_becomes_error() {
-        let r = catching(&faulty(), Path::new("x/boom.urdf"), &CheckOptions::default());
+        let r = catching(
+            &faulty(),
+            Path::new("x/boom.urdf"),
+            &CheckOptions::default(),
+        );
         assert_eq!(r.status, crate::report::Status::Error);
-        assert!(r.diagnostics[0].message.starts_with("panic: injected fault"));
+        assert!(
+            r.diagnostics[0]
+                .message
+                .starts_with("panic: injected fault")
+        );
     }
 
     #[test]

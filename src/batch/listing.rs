@@ -7,8 +7,7 @@ use std::path::{Path, PathBuf};
 /// Reads a manifest: one path per line, `#` starts a comment, blank lines
 /// ignored. Relative paths are taken relative to the manifest's folder.
 pub fn read_list(list: &Path) -> Result<Vec<PathBuf>, String> {
-    let text =
-        std::fs::read_to_string(list).map_err(|e| format!("{}: {e}", list.display()))?;
+    let text = std::fs::read_to_string(list).map_err(|e| format!("{}: {e}", list.display()))?;
     let base = list.parent().unwrap_or(Path::new(""));
     Ok(text
         .lines()
@@ -16,7 +15,11 @@ pub fn read_list(list: &Path) -> Result<Vec<PathBuf>, String> {
         .filter(|l| !l.is_empty())
         .map(|l| {
             let p = Path::new(l);
-            if p.is_absolute() { p.to_path_buf() } else { base.join(p) }
+            if p.is_absolute() {
+                p.to_path_buf()
+            } else {
+                base.join(p)
+            }
         })
         .collect())
 }

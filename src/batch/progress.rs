@@ -70,6 +70,14 @@ impl Progress {
         }
     }
 
+    /// Runs `f` with the bar hidden, so output to the same terminal stays clean.
+    pub fn suspend<R>(&self, f: impl FnOnce() -> R) -> R {
+        match self {
+            Progress::Bar(pb) => pb.suspend(f),
+            _ => f(),
+        }
+    }
+
     pub fn finish(&self) {
         if let Progress::Bar(pb) = self {
             pb.finish_and_clear();

@@ -78,23 +78,18 @@ pub fn uri(path: &str) -> String {
 }
 
 pub fn begin() -> String {
-    let head = json!({
-        "$schema": SCHEMA_URI,
-        "version": "2.1.0",
-        "runs": [{
-            "tool": {"driver": {
-                "name": "articheck",
-                "version": env!("CARGO_PKG_VERSION"),
-                "informationUri": "https://crates.io/crates/articheck",
-                "rules": rules(),
-            }},
-            "results": [],
-        }],
-    });
-    let s = serde_json::to_string(&head).expect("serialisable");
-    // Open the results array for streaming.
-    let cut = s.rfind("\"results\":[]").expect("results key");
-    format!("{}\"results\":[\n", &s[..cut])
+    let tool = json!({"driver": {
+        "name": "articheck",
+        "version": env!("CARGO_PKG_VERSION"),
+        "informationUri": "https://crates.io/crates/articheck",
+        "rules": rules(),
+    }});
+    // Written by hand to open the results array for streaming.
+    format!(
+        "{{\"$schema\":{},\"version\":\"2.1.0\",\"runs\":[{{\"tool\":{},\"results\":[\n",
+        serde_json::to_string(SCHEMA_URI).expect("serialisable"),
+        serde_json::to_string(&tool).expect("serialisable")
+    )
 }
 
 pub fn end(_summary: &Summary) -> String {

@@ -51,9 +51,7 @@ impl Shard {
 
 /// The shard key of `path` found under `root` (`None`: given directly).
 pub fn key(path: &Path, root: Option<&Path>) -> String {
-    let rel = root
-        .and_then(|r| path.strip_prefix(r).ok())
-        .unwrap_or(path);
+    let rel = root.and_then(|r| path.strip_prefix(r).ok()).unwrap_or(path);
     let parts: Vec<String> = rel
         .components()
         .filter(|c| !matches!(c, std::path::Component::CurDir))
@@ -68,7 +66,10 @@ mod tests {
 
     #[test]
     fn parses_zero_based() {
-        assert_eq!("0/4".parse::<Shard>().unwrap(), Shard { index: 0, count: 4 });
+        assert_eq!(
+            "0/4".parse::<Shard>().unwrap(),
+            Shard { index: 0, count: 4 }
+        );
         assert!("4/4".parse::<Shard>().is_err());
         assert!("1/0".parse::<Shard>().is_err());
         assert!("x".parse::<Shard>().is_err());
