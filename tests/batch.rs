@@ -477,6 +477,20 @@ fn junit_validates_against_the_xsd() {
         let out = c.arg(&target).output().unwrap();
         let xml = String::from_utf8(out.stdout).unwrap();
         validate_junit(&xml).unwrap_or_else(|e| panic!("JUnit invalid: {e}\n{xml}"));
+        // Real XSD validation where libxml2's xmllint is installed.
+        let file = dir.path().join("report.xml");
+        std::fs::write(&file, &xml).unwrap();
+        let xsd_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/junit.xsd");
+        match Command::new("xmllint")
+            .arg("--noout")
+            .arg("--schema")
+            .arg(&xsd_path)
+            .arg(&file)
+            .output()
+        {
+            Ok(o) => assert!(o.status.success(), "xmllint: {}", String::from_utf8_lossy(&o.stderr)),
+            Err(_) => eprintln!("SKIP: xmllint absent; structural check only"),
+        }
         if !sweep {
             assert!(xml.contains("<failure "));
             assert!(xml.contains("<error "), "the unreadable asset is an error");
@@ -597,4 +611,39 @@ fn memory_stays_flat() {
         big < small + 32 * 1024,
         "4 assets: {small} kB, 400: {big} kB"
     );
+}
+
+/// The full-size comparison: `../shared/assets` (with the sweep) plus
+/// 1,000 generated cabinets (with and without it). Slow in a debug build:
+/// `cargo test --test batch -- --ignored big_batch`.
+#[test]
+#[ignore = "slow: the full-size run of batch_results_equal_single_checks"]
+fn big_batch_equals_single_checks() {
+    let dir = tempfile::tempdir().unwrap();
+    common::small_cabinets(&dir.path().join("gen"), 1000);
+    let mut paths = vec![dir.path().join("gen")];
+    paths.extend(common::shared_assets());
+    let items = listing::collect(&paths).unwrap();
+    same_as_alone(&items, CheckOptions::default());
+    same_as_alone(
+        &items,
+        CheckOptions {
+            sweep: Some(Default::default()),
+            ..Default::default()
+        },
+    );
+}
+
+/// Writes `ARTICHECK_GEN_N` cabinets under `ARTICHECK_GEN_DIR` (for measuring
+/// big batches by hand).
+#[test]
+#[ignore = "tool: writes a generated batch for manual measurements"]
+fn write_generated_batch() {
+    let (Ok(dir), Ok(n)) = (
+        std::env::var("ARTICHECK_GEN_DIR"),
+        std::env::var("ARTICHECK_GEN_N"),
+    ) else {
+        return;
+    };
+    common::small_cabinets(Path::new(&dir), n.parse().unwrap());
 }
