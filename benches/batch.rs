@@ -1,7 +1,8 @@
 //! Batch throughput over `../shared/assets` (skipped when absent): one batch
-//! per iteration with `--jobs 1` and `--jobs 2`, static checks only and with
-//! the collision sweep. Throughput is reported in assets (elements) per second;
-//! multiply by 60 for assets per minute.
+//! per iteration with `--jobs 1` and `--jobs 2`, static checks only, and with
+//! the collision sweep when `ARTICHECK_BENCH_SWEEP=1` (a swept pass over the
+//! corpus takes tens of seconds, so ten samples of it take many minutes).
+//! Throughput is reported in assets (elements) per second; times 60 for per minute.
 use articheck::batch::isolate;
 use articheck::batch::listing;
 use articheck::batch::runner::{self, BatchOptions};
@@ -22,7 +23,7 @@ fn bench(c: &mut Criterion) {
     g.throughput(Throughput::Elements(items.len() as u64));
     g.sample_size(10);
     for (label, sweep) in [("no_sweep", false), ("sweep", true)] {
-        if sweep && std::env::var_os("ARTICHECK_BENCH_NO_SWEEP").is_some() {
+        if sweep && std::env::var("ARTICHECK_BENCH_SWEEP").as_deref() != Ok("1") {
             continue;
         }
         g.measurement_time(Duration::from_secs(if sweep { 60 } else { 20 }));
