@@ -488,7 +488,11 @@ fn junit_validates_against_the_xsd() {
             .arg(&file)
             .output()
         {
-            Ok(o) => assert!(o.status.success(), "xmllint: {}", String::from_utf8_lossy(&o.stderr)),
+            Ok(o) => assert!(
+                o.status.success(),
+                "xmllint: {}",
+                String::from_utf8_lossy(&o.stderr)
+            ),
             Err(_) => eprintln!("SKIP: xmllint absent; structural check only"),
         }
         if !sweep {

@@ -13,7 +13,8 @@ use std::process::Command;
 use std::time::{Duration, Instant};
 
 fn on_path(name: &str) -> bool {
-    std::env::var_os("PATH").is_some_and(|p| std::env::split_paths(&p).any(|d| d.join(name).is_file()))
+    std::env::var_os("PATH")
+        .is_some_and(|p| std::env::split_paths(&p).any(|d| d.join(name).is_file()))
         || Path::new("/usr/sbin").join(name).is_file()
 }
 
@@ -43,7 +44,11 @@ impl Drop for Cluster {
 
 fn daemon(name: &str) -> Command {
     let path = Path::new("/usr/sbin").join(name);
-    Command::new(if path.is_file() { path } else { PathBuf::from(name) })
+    Command::new(if path.is_file() {
+        path
+    } else {
+        PathBuf::from(name)
+    })
 }
 
 fn start(dir: &Path) -> Option<Cluster> {
@@ -74,7 +79,11 @@ fn start(dir: &Path) -> Option<Cluster> {
         dir: dir.to_path_buf(),
         conf: conf_path.clone(),
     };
-    let ok = |c: &mut Command| c.env("SLURM_CONF", &conf_path).status().is_ok_and(|s| s.success());
+    let ok = |c: &mut Command| {
+        c.env("SLURM_CONF", &conf_path)
+            .status()
+            .is_ok_and(|s| s.success())
+    };
     if !ok(daemon("slurmctld").arg("-c")) || !ok(&mut daemon("slurmd")) {
         eprintln!("SKIP: slurmctld/slurmd did not start (see {d}/*.log)");
         return None;
@@ -110,7 +119,12 @@ fn untimed(v: &Value) -> Value {
 
 fn assets_of(stdout: &[u8]) -> Vec<Value> {
     let doc: Value = serde_json::from_slice(stdout).expect("a JSON report");
-    doc["assets"].as_array().unwrap().iter().map(untimed).collect()
+    doc["assets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(untimed)
+        .collect()
 }
 
 #[test]
@@ -165,7 +179,11 @@ fn slurm_job_array_of_four_shards() {
         }
         std::thread::sleep(Duration::from_millis(200));
     };
-    assert!(status.success(), "a task failed; logs in {}", results.display());
+    assert!(
+        status.success(),
+        "a task failed; logs in {}",
+        results.display()
+    );
     let shards: Vec<PathBuf> = (0..4)
         .map(|k| results.join(format!("shard-{k}.jsonl")))
         .collect();

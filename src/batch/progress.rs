@@ -32,14 +32,20 @@ impl Progress {
 
     pub fn bar(total: usize, plain: bool) -> Progress {
         let template = if plain {
-            "{elapsed_precise} [{bar:30}] {pos}/{len} {per_sec} ETA {eta} {msg}"
+            "{elapsed_precise} [{bar:30}] {pos}/{len} {rate} ETA {eta} {msg}"
         } else {
-            "{elapsed_precise} [{bar:30.cyan/blue}] {pos}/{len} {per_sec} ETA {eta} {msg}"
+            "{elapsed_precise} [{bar:30.cyan/blue}] {pos}/{len} {rate} ETA {eta} {msg}"
         };
         let pb = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
         pb.set_style(
             ProgressStyle::with_template(template)
                 .expect("valid template")
+                .with_key(
+                    "rate",
+                    |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                        let _ = write!(w, "{:.1} assets/s", s.per_sec());
+                    },
+                )
                 .progress_chars("=> "),
         );
         Progress::Bar(pb)

@@ -28,7 +28,9 @@ pub struct BatchOptions {
     pub jobs: usize,
     pub timeout: Option<Duration>,
     pub check: Arc<CheckOptions>,
-    /// Stored results by asset path (`--resume`): reused when hash and config match.
+    /// Stored results by asset path as written in the record (`--resume`):
+    /// reused when hash and config match. Paths are compared as strings, so
+    /// resume from the same working directory with the same arguments.
     pub prior: HashMap<String, Record>,
 }
 

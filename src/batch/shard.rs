@@ -3,8 +3,9 @@
 //! K is 0-based, in `0..N`, matching Slurm's `SLURM_ARRAY_TASK_ID` under
 //! `--array=0-(N-1)` and Kubernetes' `JOB_COMPLETION_INDEX`. An asset belongs
 //! to the shard `blake3(key) mod N`, where the key is its path relative to the
-//! directory argument it was found under (or the path as written, for files
-//! given directly or listed with `--from-list`), with `/` separators. The
+//! directory argument it was found under (or the path as given, for files
+//! named directly; for `--from-list` entries, the entry joined to the list's
+//! folder), with `/` separators. The
 //! choice depends on the asset alone, never on the listing's order or size.
 
 use std::path::Path;
