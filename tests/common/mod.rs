@@ -5,6 +5,7 @@ use std::path::PathBuf;
 ///
 /// Absent corpus: the caller should skip, after the clear message printed here,
 /// except on CI (`CI=true`), where a missing corpus means a broken setup and panics.
+#[allow(dead_code)]
 pub fn shared_assets() -> Option<PathBuf> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/assets");
     if dir.is_dir() {
