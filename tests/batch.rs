@@ -651,3 +651,30 @@ fn write_generated_batch() {
     };
     common::small_cabinets(Path::new(&dir), n.parse().unwrap());
 }
+
+/// End to end through the CLI's hook (`cargo test --features fault-injection`).
+#[cfg(feature = "fault-injection")]
+#[test]
+fn cli_fault_injection_hook() {
+    let dir = tempfile::tempdir().unwrap();
+    common::small_cabinets(dir.path(), 6);
+    let out = bin()
+        .args(["check", "--no-sweep", "--timeout", "2", "--format", "json"])
+        .arg(dir.path())
+        .env("ARTICHECK_FAULT", "panic:cab_0001,hang:cab_0004")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let assets = assets_of(&String::from_utf8(out.stdout).unwrap());
+    let status: Vec<&str> = assets
+        .iter()
+        .map(|a| a["status"].as_str().unwrap())
+        .collect();
+    assert_eq!(status, ["pass", "error", "pass", "pass", "error", "pass"]);
+    assert!(assets[4]["diagnostics"][0]["message"] == "timeout after 2 s");
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        !err.contains("panicked at"),
+        "the default hook stays quiet: {err}"
+    );
+}
