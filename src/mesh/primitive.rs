@@ -121,6 +121,50 @@ fn lathe(rings: &[(f32, f32)], z_top: f32, z_bottom: f32) -> TriMesh {
     }
 }
 
+/// A UV sphere centred at the origin: `stacks` latitude bands, `slices` longitude sectors,
+/// `2 * slices * (stacks - 1)` triangles. Vertices lie exactly on the sphere (to f32), so the
+/// surface is inscribed: its area is slightly below 4πr².
+pub fn uv_sphere(radius: f32, stacks: u32, slices: u32) -> TriMesh {
+    let (stacks, slices) = (stacks.max(2), slices.max(3));
+    let mut vertices = vec![Vec3::new(0.0, 0.0, radius)];
+    for i in 1..stacks {
+        let theta = std::f64::consts::PI * i as f64 / stacks as f64;
+        for j in 0..slices {
+            let phi = std::f64::consts::TAU * j as f64 / slices as f64;
+            let v = [
+                theta.sin() * phi.cos(),
+                theta.sin() * phi.sin(),
+                theta.cos(),
+            ];
+            vertices.push(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32) * radius);
+        }
+    }
+    vertices.push(Vec3::new(0.0, 0.0, -radius));
+    let ring = |i: u32, j: u32| 1 + (i - 1) * slices + j % slices;
+    let south = vertices.len() as u32 - 1;
+    let mut triangles = Vec::new();
+    for j in 0..slices {
+        triangles.push([0, ring(1, j), ring(1, j + 1)]);
+        triangles.push([south, ring(stacks - 1, j + 1), ring(stacks - 1, j)]);
+    }
+    for i in 1..stacks - 1 {
+        for j in 0..slices {
+            let (a, b, c, d) = (
+                ring(i, j),
+                ring(i, j + 1),
+                ring(i + 1, j),
+                ring(i + 1, j + 1),
+            );
+            triangles.push([a, c, d]);
+            triangles.push([a, d, b]);
+        }
+    }
+    TriMesh {
+        vertices,
+        triangles,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -208,49 +252,5 @@ mod tests {
             assert_volume(&m, analytic, 0.025);
             assert!((m.aabb().unwrap().1.z - (length / 2.0 + 0.5)).abs() < 1e-6);
         }
-    }
-}
-
-/// A UV sphere centred at the origin: `stacks` latitude bands, `slices` longitude sectors,
-/// `2 * slices * (stacks - 1)` triangles. Vertices lie exactly on the sphere (to f32), so the
-/// surface is inscribed: its area is slightly below 4πr².
-pub fn uv_sphere(radius: f32, stacks: u32, slices: u32) -> TriMesh {
-    let (stacks, slices) = (stacks.max(2), slices.max(3));
-    let mut vertices = vec![Vec3::new(0.0, 0.0, radius)];
-    for i in 1..stacks {
-        let theta = std::f64::consts::PI * i as f64 / stacks as f64;
-        for j in 0..slices {
-            let phi = std::f64::consts::TAU * j as f64 / slices as f64;
-            let v = [
-                theta.sin() * phi.cos(),
-                theta.sin() * phi.sin(),
-                theta.cos(),
-            ];
-            vertices.push(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32) * radius);
-        }
-    }
-    vertices.push(Vec3::new(0.0, 0.0, -radius));
-    let ring = |i: u32, j: u32| 1 + (i - 1) * slices + j % slices;
-    let south = vertices.len() as u32 - 1;
-    let mut triangles = Vec::new();
-    for j in 0..slices {
-        triangles.push([0, ring(1, j), ring(1, j + 1)]);
-        triangles.push([south, ring(stacks - 1, j + 1), ring(stacks - 1, j)]);
-    }
-    for i in 1..stacks - 1 {
-        for j in 0..slices {
-            let (a, b, c, d) = (
-                ring(i, j),
-                ring(i, j + 1),
-                ring(i + 1, j),
-                ring(i + 1, j + 1),
-            );
-            triangles.push([a, c, d]);
-            triangles.push([a, d, b]);
-        }
-    }
-    TriMesh {
-        vertices,
-        triangles,
     }
 }
