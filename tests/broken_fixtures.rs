@@ -231,14 +231,15 @@ fn batch_with_a_broken_asset_reports_all_others() {
     assert_eq!(out.status.code(), Some(1));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let assets = v["assets"].as_array().unwrap();
-    assert_eq!(assets.len(), 4);
+    // The repeated path is checked once: a batch lists each asset once.
+    assert_eq!(assets.len(), 3);
     let status: Vec<&str> = assets
         .iter()
         .map(|a| a["status"].as_str().unwrap())
         .collect();
-    assert_eq!(status, ["pass", "fail", "fail", "pass"]);
-    assert_eq!(v["summary"]["assets"], 4);
-    assert_eq!(v["summary"]["pass"], 2);
+    assert_eq!(status, ["pass", "fail", "fail"]);
+    assert_eq!(v["summary"]["assets"], 3);
+    assert_eq!(v["summary"]["pass"], 1);
 
     // The whole broken/ directory in one run: every fixture reported once.
     let out = bin()
