@@ -546,3 +546,94 @@ fn normal_maps_face_the_camera_whatever_the_winding() {
     let hit_pixels = r.hits.hits.iter().filter(|h| h.is_some()).count();
     assert!(hit_pixels > 500);
 }
+
+/// The pictures the closing notes cite, written where a person can open them:
+/// `target/tmp/pictures/` (two of a shared refrigerator, one contact sheet of the
+/// analytic cabinet door). Each must be a real, non-blank PNG of the asked size.
+#[test]
+fn pictures_for_the_record() {
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("pictures");
+    std::fs::create_dir_all(&out).unwrap();
+    let bin = env!("CARGO_BIN_EXE_articheck");
+    let png_size = |p: &std::path::Path| {
+        let b = std::fs::read(p).unwrap();
+        assert_eq!(&b[1..4], b"PNG", "{}", p.display());
+        (
+            u32::from_be_bytes(b[16..20].try_into().unwrap()),
+            u32::from_be_bytes(b[20..24].try_into().unwrap()),
+            b.len(),
+        )
+    };
+    let fridge = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/assets/kitchen-models/12036_refrigerator/mobility.urdf");
+    if fridge.exists() {
+        for (name, joints) in [
+            (
+                "fridge_doors_open.png",
+                vec!["joint_0=70deg", "joint_1=100deg"],
+            ),
+            ("fridge_closed.png", vec![]),
+        ] {
+            let path = out.join(name);
+            let mut cmd = std::process::Command::new(bin);
+            cmd.arg("render")
+                .arg(&fridge)
+                .arg("-o")
+                .arg(&path)
+                .args(["--size", "640x480"]);
+            for j in joints {
+                cmd.args(["--joint", j]);
+            }
+            let status = cmd.status().unwrap();
+            assert!(status.success());
+            let (w, h, bytes) = png_size(&path);
+            assert_eq!((w, h), (640, 480));
+            assert!(bytes > 5_000, "{name} looks blank ({bytes} bytes)");
+        }
+    } else {
+        eprintln!("skipping the shared refrigerator pictures: ../shared/assets is absent");
+    }
+    let scen = tempfile::tempdir().unwrap();
+    let urdf = articheck::scenario::generate("cabinet_door", scen.path(), 0)
+        .unwrap()
+        .remove(0);
+    let report = out.join("cabinet_door_report");
+    let _ = std::fs::remove_dir_all(&report);
+    let status = std::process::Command::new(bin)
+        .arg("check")
+        .arg(&urdf)
+        .arg("--report")
+        .arg(&report)
+        .arg("-o")
+        .arg(out.join("cabinet_door.json"))
+        .status()
+        .unwrap();
+    assert_eq!(
+        status.code(),
+        Some(1),
+        "the door's limit passes through the wall"
+    );
+    let sheets: Vec<_> = walk_pngs(&report);
+    assert!(
+        !sheets.is_empty(),
+        "no contact sheet under {}",
+        report.display()
+    );
+    for s in sheets {
+        let (w, h, _) = png_size(&s);
+        assert!(w > 300 && h > 200, "{}", s.display());
+    }
+}
+
+fn walk_pngs(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            out.extend(walk_pngs(&p));
+        } else if p.extension().is_some_and(|x| x == "png") {
+            out.push(p);
+        }
+    }
+    out
+}
