@@ -27,10 +27,17 @@ pub fn meshes_intersect(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3) 
     let mut cache_b: std::collections::HashMap<u32, ([DVec3; 3], DVec3, DVec3)> =
         Default::default();
     let bounded = |t: [DVec3; 3]| (t, t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
+    let pose_ba = pose_ab.inverse();
+    // A box turned into the other frame is loose by up to √3; testing both ways
+    // (each conservative) prunes far more candidate pairs under rotation.
     for (ia, ib) in a.bvh().leaf_pairs(b.bvh(), |na, nb| {
         na.aabb()
             .loosened(slack)
             .intersects(&nb.aabb().transform_by(&pose_ab))
+            && nb
+                .aabb()
+                .loosened(slack)
+                .intersects(&na.aabb().transform_by(&pose_ba))
     }) {
         let (ta, la, ha) = *cache_a
             .entry(ia)
