@@ -29,14 +29,7 @@ impl Frame {
     }
 
     pub fn mesh(&self, m: &TriMesh) -> TriMesh {
-        TriMesh {
-            vertices: m
-                .vertices
-                .iter()
-                .map(|v| self.point(v.as_dvec3()).as_vec3())
-                .collect(),
-            triangles: m.triangles.clone(),
-        }
+        m.mapped(|p| self.point(p))
     }
 
     /// The joint line in this frame: origin mapped as a point, axis only rotated (never

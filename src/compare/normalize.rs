@@ -64,14 +64,7 @@ impl Similarity {
     }
 
     pub fn mesh(&self, m: &TriMesh) -> TriMesh {
-        TriMesh {
-            vertices: m
-                .vertices
-                .iter()
-                .map(|v| self.point(v.as_dvec3()).as_vec3())
-                .collect(),
-            triangles: m.triangles.clone(),
-        }
+        m.mapped(|p| self.point(p))
     }
 
     /// The joint in the new frame: the origin moves, the axis is a direction and does not (the
@@ -122,14 +115,7 @@ impl RigidAlignment {
     }
 
     pub fn mesh(&self, m: &TriMesh) -> TriMesh {
-        TriMesh {
-            vertices: m
-                .vertices
-                .iter()
-                .map(|v| self.point(v.as_dvec3()).as_vec3())
-                .collect(),
-            triangles: m.triangles.clone(),
-        }
+        m.mapped(|p| self.point(p))
     }
 
     /// The joint in the aligned frame: origin and axis both rotate, only the origin translates.

@@ -59,6 +59,19 @@ impl TriMesh {
         }
     }
 
+    /// A copy with every vertex mapped through `f` in double precision (similarity
+    /// and rigid transforms built in f64).
+    pub fn mapped(&self, f: impl Fn(glam::DVec3) -> glam::DVec3) -> TriMesh {
+        TriMesh {
+            vertices: self
+                .vertices
+                .iter()
+                .map(|v| f(v.as_dvec3()).as_vec3())
+                .collect(),
+            triangles: self.triangles.clone(),
+        }
+    }
+
     /// Axis-aligned bounds of the finite vertices that triangles use, or `None` if there are none.
     pub fn aabb(&self) -> Option<(Vec3, Vec3)> {
         let mut lo = Vec3::splat(f32::INFINITY);
