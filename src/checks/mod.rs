@@ -199,6 +199,15 @@ pub(crate) mod helpers {
         Subject::Link(link_name(asset, link).to_string())
     }
 
+    /// "visual mesh `file` of link `name`": how every mesh diagnostic names its subject.
+    pub fn mesh_label(asset: &Asset, g: &LinkGeometry, filename: &str) -> String {
+        format!(
+            "{} mesh `{filename}` of link `{}`",
+            role_name(g.role),
+            link_name(asset, g.link)
+        )
+    }
+
     pub fn role_name(role: GeometryRole) -> &'static str {
         match role {
             GeometryRole::Visual => "visual",

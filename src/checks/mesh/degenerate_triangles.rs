@@ -20,9 +20,8 @@ pub fn run(asset: &Asset, out: &mut Sink) {
                 link_subject(asset, g.link),
                 Some(span),
                 format!(
-                    "{} mesh `{filename}` of link `{}` has {n} degenerate triangle(s) of {}",
-                    role_name(g.role),
-                    link_name(asset, g.link),
+                    "{} has {n} degenerate triangle(s) of {}",
+                    mesh_label(asset, g, filename),
                     m.mesh.triangle_count()
                 ),
                 None,

@@ -19,11 +19,7 @@ pub fn run(asset: &Asset, out: &mut Sink) {
                 &RULE,
                 link_subject(asset, g.link),
                 Some(span),
-                format!(
-                    "{} mesh `{filename}` of link `{}` has no triangles",
-                    role_name(g.role),
-                    link_name(asset, g.link)
-                ),
+                format!("{} has no triangles", mesh_label(asset, g, filename)),
                 None,
             );
         }

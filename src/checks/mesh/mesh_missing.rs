@@ -25,9 +25,8 @@ pub fn run(asset: &Asset, out: &mut Sink) {
                 link_subject(asset, g.link),
                 Some(span),
                 format!(
-                    "{} mesh `{filename}` of link `{}` not found at {}",
-                    role_name(g.role),
-                    link_name(asset, g.link),
+                    "{} not found at {}",
+                    mesh_label(asset, g, filename),
                     path.display()
                 ),
                 case_hint(path),

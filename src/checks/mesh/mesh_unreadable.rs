@@ -23,11 +23,7 @@ pub fn run(asset: &Asset, out: &mut Sink) {
                 &RULE,
                 link_subject(asset, g.link),
                 Some(span),
-                format!(
-                    "{} mesh `{filename}` of link `{}` cannot be read: {e}",
-                    role_name(g.role),
-                    link_name(asset, g.link)
-                ),
+                format!("{} cannot be read: {e}", mesh_label(asset, g, filename)),
                 None,
             );
         }

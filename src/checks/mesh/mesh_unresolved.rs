@@ -17,11 +17,7 @@ pub fn run(asset: &Asset, out: &mut Sink) {
                 &RULE,
                 link_subject(asset, g.link),
                 Some(span),
-                format!(
-                    "{} mesh `{filename}` of link `{}` cannot be resolved: {e}",
-                    role_name(g.role),
-                    link_name(asset, g.link)
-                ),
+                format!("{} cannot be resolved: {e}", mesh_label(asset, g, filename)),
                 Some("pass --package NAME=DIR or set ROS_PACKAGE_PATH".to_string()),
             );
         }

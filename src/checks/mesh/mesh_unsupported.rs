@@ -21,11 +21,7 @@ pub fn run(asset: &Asset, out: &mut Sink) {
                 &RULE,
                 link_subject(asset, g.link),
                 Some(span),
-                format!(
-                    "{} mesh `{filename}` of link `{}`: {reason}",
-                    role_name(g.role),
-                    link_name(asset, g.link)
-                ),
+                format!("{}: {reason}", mesh_label(asset, g, filename)),
                 Some("convert it to OBJ, STL, DAE or GLB".to_string()),
             );
         }

@@ -20,9 +20,8 @@ pub fn run(asset: &Asset, out: &mut Sink) {
                 link_subject(asset, g.link),
                 Some(span),
                 format!(
-                    "{} mesh `{filename}` of link `{}` has {n} non-finite vertex coordinate(s)",
-                    role_name(g.role),
-                    link_name(asset, g.link)
+                    "{} has {n} non-finite vertex coordinate(s)",
+                    mesh_label(asset, g, filename)
                 ),
                 Some("triangles using them are ignored by the sweep".to_string()),
             );
