@@ -36,7 +36,7 @@ pub struct LinkShape {
     pub shape: SharedShape,
 }
 
-/// Which copy of a link a collider is: the mesh itself, or the mesh eroded for
+/// Which copy of a link a shape is: the mesh itself, or the mesh eroded for
 /// testing against one particular link it already overlaps at rest.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Variant {
@@ -57,7 +57,6 @@ pub struct World {
     colliders: ColliderSet,
     body_of: Vec<Option<RigidBodyHandle>>,
     owner: HashMap<ColliderHandle, (usize, Variant)>,
-    handle: HashMap<(usize, Variant), ColliderHandle>,
     eroded_shapes: HashMap<(usize, usize), SharedShape>,
     part_shapes: HashMap<(usize, Variant), SharedShape>,
     pipeline: CollisionPipeline,
@@ -84,7 +83,6 @@ impl World {
         let mut shapes = Vec::new();
         let mut body_of = Vec::new();
         let mut owner = HashMap::new();
-        let mut handle = HashMap::new();
         for link in 0..kin.link_names.len() {
             let (mesh, from_visual) = asset.collision_mesh(link);
             // Not welded: separate closed pieces that touch (a carcass's panels) must
@@ -105,7 +103,6 @@ impl World {
             let body = bodies.insert(RigidBodyBuilder::kinematic_position_based().build());
             let c = colliders.insert_with_parent(sensor(shape.clone()), body, &mut bodies);
             owner.insert(c, (link, Variant::Plain));
-            handle.insert((link, Variant::Plain), c);
             body_of.push(Some(body));
             shapes.push(Some(LinkShape {
                 vertices,
@@ -124,7 +121,6 @@ impl World {
             colliders,
             body_of,
             owner,
-            handle,
             eroded_shapes: HashMap::new(),
             part_shapes: HashMap::new(),
             pipeline: CollisionPipeline::new(),
@@ -151,7 +147,7 @@ impl World {
     /// Adds (once) a copy of `link` eroded by `depth` world units, used only
     /// against `other`.
     pub fn add_eroded(&mut self, link: usize, other: usize, depth: f32) -> bool {
-        if self.handle.contains_key(&(link, Variant::ErodedFor(other))) {
+        if self.eroded_shapes.contains_key(&(link, other)) {
             return true;
         }
         let Some(s) = &self.shapes[link] else {
@@ -164,20 +160,13 @@ impl World {
         ) else {
             return false;
         };
-        let Some(body) = self.body_of[link] else {
-            return false;
-        };
-        let c = self
-            .colliders
-            .insert_with_parent(sensor(shape.clone()), body, &mut self.bodies);
-        self.owner.insert(c, (link, Variant::ErodedFor(other)));
-        self.handle.insert((link, Variant::ErodedFor(other)), c);
         self.eroded_shapes.insert((link, other), shape);
         true
     }
 
     /// Splits `link` into the triangles within `near` (world units) of `other` at
-    /// the current poses and the rest, as two colliders used only against `other`.
+    /// the current poses and the rest, as two shapes used only against `other`
+    /// (queried directly; the sweep never runs them through the pipeline).
     pub fn add_split(&mut self, link: usize, other: usize, near: f32) {
         let (Some(s), Some(o)) = (&self.shapes[link], &self.shapes[other]) else {
             return;
@@ -209,25 +198,17 @@ impl World {
             (rest, Variant::RestPartFor(other)),
             (far, Variant::OtherPartFor(other)),
         ] {
-            if tris.is_empty() || self.handle.contains_key(&(link, variant)) {
+            if tris.is_empty() || self.part_shapes.contains_key(&(link, variant)) {
                 continue;
             }
-            let (Some(shape), Some(body)) =
-                (trimesh(s.vertices.clone(), tris, false), self.body_of[link])
-            else {
-                continue;
-            };
-            let c =
-                self.colliders
-                    .insert_with_parent(sensor(shape.clone()), body, &mut self.bodies);
-            self.owner.insert(c, (link, variant));
-            self.handle.insert((link, variant), c);
-            self.part_shapes.insert((link, variant), shape);
+            if let Some(shape) = trimesh(s.vertices.clone(), tris, false) {
+                self.part_shapes.insert((link, variant), shape);
+            }
         }
     }
 
     /// A throw-away eroded copy of `link`, for measuring rest overlaps with direct
-    /// queries (`Variant::ErodedFor(PROBE)`); no collider is created.
+    /// queries (`Variant::ErodedFor(PROBE)`).
     pub fn add_eroded_probe(&mut self, link: usize, depth: f32) -> bool {
         let Some(s) = &self.shapes[link] else {
             return false;
