@@ -9,6 +9,7 @@ pub mod cli;
 pub mod compare;
 pub mod export;
 pub mod fsutil;
+pub mod fxhash;
 pub mod mesh;
 pub mod model;
 pub mod pipeline;

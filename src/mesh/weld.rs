@@ -1,8 +1,9 @@
 //! Vertex welding: merging bit-identical positions into one shared vertex.
 use super::TriMesh;
+use crate::fxhash::FxHashMap;
 use glam::Vec3;
 use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hash, Hasher};
+use std::hash::{Hash, Hasher};
 
 /// Merges bit-identical vertices (STL and some OBJ exporters repeat every corner),
 /// so that edge-sharing can be read off the indices. `-0.0` and `0.0` are treated
@@ -26,7 +27,7 @@ pub fn weld_vertices(mesh: &TriMesh) -> TriMesh {
 /// Incremental welder, so loaders can weld while reading instead of building
 /// an unwelded copy first.
 pub(crate) struct Welder {
-    index: HashMap<Key, u32, BuildHasherDefault<FxHasher>>,
+    index: FxHashMap<Key, u32>,
     vertices: Vec<Vec3>,
 }
 
@@ -74,35 +75,6 @@ fn key(v: Vec3) -> Key {
         (v.y + 0.0).to_bits(),
         (v.z + 0.0).to_bits(),
     ])
-}
-
-/// The rustc "Fx" multiplicative hash: the keys are 12 bytes of float bits, so
-/// SipHash's DoS resistance buys nothing here and costs about 3x in load time.
-#[derive(Default)]
-pub(crate) struct FxHasher {
-    hash: u64,
-}
-
-impl Hasher for FxHasher {
-    fn write(&mut self, bytes: &[u8]) {
-        for chunk in bytes.chunks(4) {
-            let mut word = [0u8; 4];
-            word[..chunk.len()].copy_from_slice(chunk);
-            self.write_u32(u32::from_le_bytes(word));
-        }
-    }
-
-    fn write_u32(&mut self, i: u32) {
-        self.write_u64(i as u64);
-    }
-
-    fn write_u64(&mut self, i: u64) {
-        self.hash = (self.hash.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-
-    fn finish(&self) -> u64 {
-        self.hash
-    }
 }
 
 #[cfg(test)]

@@ -152,9 +152,10 @@ pub fn sweep_table(sweep: &crate::sweep::SweepReport, style: Style) -> String {
     let setup = &sweep.sweep_setup;
     let _ = writeln!(
         out,
-        "  sweep: tolerance {:.3e}, {} rest contact(s), {:.1} ms",
+        "  sweep: tolerance {:.3e}, {} rest contact(s), {:.1} ms (setup {:.1} ms)",
         setup.tolerance,
         sweep.rest_contacts.len(),
+        setup.time_ms + sweep.sweeps.iter().map(|s| s.time_ms).sum::<f64>(),
         setup.time_ms
     );
     if sweep.sweeps.is_empty() {

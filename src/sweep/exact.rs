@@ -6,38 +6,100 @@
 //! post 0.3 mm from a door face, on and off from one angle to the next), which
 //! would move a first contact by a whole step. Touching counts as intersecting.
 
-use glam::{DAffine3, DVec3};
-use rapier3d::parry::bounding_volume::BoundingVolume;
-use rapier3d::parry::math::Pose;
+use crate::fxhash::FxHashMap;
+use glam::{DAffine3, DVec3, Mat3, Vec3};
+use rapier3d::parry::bounding_volume::Aabb;
 use rapier3d::parry::shape::TriMesh;
+
+/// A rigid transform with its rotation as a matrix and that matrix's absolute
+/// value, so a box can be carried into another frame in 30 flops: the culling
+/// test runs on every visited node pair, and converting a quaternion there was
+/// most of the time of a sweep.
+#[derive(Clone, Copy)]
+pub(super) struct BoxFrame {
+    rotation: Mat3,
+    abs_rotation: Mat3,
+    translation: Vec3,
+}
+
+impl BoxFrame {
+    pub(super) fn new(t: &DAffine3) -> BoxFrame {
+        let (_, rot, trans) = t.to_scale_rotation_translation();
+        let rotation = Mat3::from_quat(rot.as_quat().normalize());
+        BoxFrame {
+            rotation,
+            abs_rotation: Mat3::from_cols(
+                rotation.x_axis.abs(),
+                rotation.y_axis.abs(),
+                rotation.z_axis.abs(),
+            ),
+            translation: trans.as_vec3(),
+        }
+    }
+
+    /// Whether `inner`, carried into this frame, overlaps `outer` grown by `slack`.
+    #[inline]
+    fn overlaps(&self, outer: &Aabb, inner: &Aabb, slack: f32) -> bool {
+        let centre = self.rotation * ((inner.mins + inner.maxs) * 0.5) + self.translation;
+        let half = self.abs_rotation * ((inner.maxs - inner.mins) * 0.5) + Vec3::splat(slack);
+        (centre - half).cmple(outer.maxs).all() && outer.mins.cmple(centre + half).all()
+    }
+
+    /// Distance between `outer` and `inner` carried into this frame: a lower bound
+    /// of the distance between anything the two boxes hold.
+    #[inline]
+    pub(super) fn box_gap(&self, outer: &Aabb, inner: &Aabb) -> f32 {
+        let centre = self.rotation * ((inner.mins + inner.maxs) * 0.5) + self.translation;
+        let half = self.abs_rotation * ((inner.maxs - inner.mins) * 0.5);
+        let gap = (outer.mins - (centre + half)).max((centre - half) - outer.maxs);
+        gap.max(Vec3::ZERO).length()
+    }
+
+    /// Whether `inner`, carried into this frame, reaches the plane of triangle `i`
+    /// of `mesh` (within `slack`). Large flat triangles (a panel in two triangles)
+    /// have boxes that overlap a whole dense mesh; the plane prunes all of it but
+    /// the band the panel actually cuts.
+    #[inline]
+    fn crosses_plane(&self, inner: &Aabb, mesh: &TriMesh, i: u32, slack: f32) -> bool {
+        let t = mesh.triangle(i);
+        let n = (t.b - t.a).cross(t.c - t.a);
+        let centre = self.rotation * ((inner.mins + inner.maxs) * 0.5) + self.translation;
+        let half = self.abs_rotation * ((inner.maxs - inner.mins) * 0.5) + Vec3::splat(slack);
+        n.dot(centre - t.a).abs() <= n.abs().dot(half)
+    }
+}
+
+pub(super) type TriangleCache = FxHashMap<u32, ([DVec3; 3], DVec3, DVec3)>;
 
 /// Whether mesh `a` posed at `pa` and mesh `b` at `pb` share a point (f64 poses
 /// in the same units as the meshes).
 pub fn meshes_intersect(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3) -> bool {
     let ab = pa.inverse() * *pb;
-    let (_, rot, t) = ab.to_scale_rotation_translation();
-    let pose_ab = Pose::from_parts(t.as_vec3(), rot.as_quat().normalize());
+    let (b_in_a, a_in_b) = (BoxFrame::new(&ab), BoxFrame::new(&ab.inverse()));
     // Loosen boxes so f32 rounding of the relative pose cannot drop a true pair.
     let slack = 1e-3
         + 1e-6 * (a.local_aabb().half_extents().length() + b.local_aabb().half_extents().length());
     // Each triangle is converted (and b's transformed) once per call, not once
     // per candidate pair: touching parts give thousands of pairs.
-    let mut cache_a: std::collections::HashMap<u32, ([DVec3; 3], DVec3, DVec3)> =
-        Default::default();
-    let mut cache_b: std::collections::HashMap<u32, ([DVec3; 3], DVec3, DVec3)> =
-        Default::default();
+    let mut cache_a = TriangleCache::default();
+    let mut cache_b = TriangleCache::default();
     let bounded = |t: [DVec3; 3]| (t, t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
-    let pose_ba = pose_ab.inverse();
     // A box turned into the other frame is loose by up to √3; testing both ways
     // (each conservative) prunes far more candidate pairs under rotation.
     for (ia, ib) in a.bvh().leaf_pairs(b.bvh(), |na, nb| {
-        na.aabb()
-            .loosened(slack)
-            .intersects(&nb.aabb().transform_by(&pose_ab))
+        let (ba, bb) = (na.aabb(), nb.aabb());
+        let (sa, sb) = (ba.extents().length_squared(), bb.extents().length_squared());
+        // The plane only pays where a triangle dwarfs the box it is tested against.
+        b_in_a.overlaps(&ba, &bb, slack)
+            && a_in_b.overlaps(&bb, &ba, slack)
+            && na
+                .leaf_data()
+                .filter(|_| sa > 4.0 * sb)
+                .is_none_or(|ia| b_in_a.crosses_plane(&bb, a, ia, slack))
             && nb
-                .aabb()
-                .loosened(slack)
-                .intersects(&na.aabb().transform_by(&pose_ba))
+                .leaf_data()
+                .filter(|_| sb > 4.0 * sa)
+                .is_none_or(|ib| a_in_b.crosses_plane(&ba, b, ib, slack))
     }) {
         let (ta, la, ha) = *cache_a
             .entry(ia)
@@ -52,7 +114,7 @@ pub fn meshes_intersect(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3) 
     false
 }
 
-fn corners(m: &TriMesh, i: u32, t: &DAffine3) -> [DVec3; 3] {
+pub(super) fn corners(m: &TriMesh, i: u32, t: &DAffine3) -> [DVec3; 3] {
     let tri = m.triangle(i);
     [tri.a, tri.b, tri.c].map(|p| t.transform_point3(p.as_dvec3()))
 }

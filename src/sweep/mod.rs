@@ -9,9 +9,11 @@
 //! Thin panels are therefore not tunnelled through.
 
 pub mod calibrate;
+pub mod clearance;
 pub mod exact;
 pub mod rest;
 pub mod rules;
+pub mod speed;
 pub mod topology;
 pub mod world;
 
@@ -128,6 +130,7 @@ pub struct SweepSetup {
     pub visual_geometry: Vec<String>,
     /// Links whose meshes are open shells: no containment test for them.
     pub open_meshes: Vec<String>,
+    /// World building, rest contacts and copies, before the first joint is swept.
     pub time_ms: f64,
 }
 
@@ -170,6 +173,7 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
         .enumerate()
         .map(|(i, r)| (key(r.index.0, r.index.1), i))
         .collect();
+    let setup_ms = t0.elapsed().as_secs_f64() * 1e3;
     let mut sweeps = Vec::new();
     for ji in 0..kin.joints.len() {
         let Some(j) = &kin.joints[ji] else { continue };
@@ -221,7 +225,7 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
             .collect(),
         visual_geometry: names(&|s| s.from_visual),
         open_meshes: names(&|s| !s.closed),
-        time_ms: t0.elapsed().as_secs_f64() * 1e3,
+        time_ms: setup_ms,
     };
     let mut copies = copies;
     copies.extend(stuck_parts(&sweeps, &rest_contacts, &copies));
@@ -440,6 +444,38 @@ struct Hit {
     test: PairTest,
 }
 
+/// Where a pair was last measured clear of contact, and by how much (world units).
+#[derive(Clone, Copy)]
+struct Certificate {
+    q: f64,
+    clearance: f64,
+    /// The distance to try to prove next time (world units): doubled after a
+    /// success, quartered after a failure.
+    target: f64,
+    /// A pair found too close to be worth skipping is measured again only after
+    /// this many samples (doubling each time it stays close, up to
+    /// [`MAX_REMEASURE_WAIT`]): measuring costs more than the test it would save.
+    wait: usize,
+    due: usize,
+}
+
+/// Longest wait, in samples, before re-measuring a pair that keeps being close.
+const MAX_REMEASURE_WAIT: usize = 32;
+
+/// A clearance below this many sampling steps is not worth certifying.
+const USEFUL_CLEARANCE_STEPS: f64 = 2.0;
+
+/// The first clearance tried for a pair, in sampling steps.
+const INITIAL_TARGET_STEPS: f64 = 16.0;
+
+impl Certificate {
+    /// Joint travel past `at` over which the pair is still known to be clear, at
+    /// `rate` joint travel per world unit of surface motion (may be negative).
+    fn remaining(&self, at: f64, rate: f64) -> f64 {
+        self.clearance * rate - (at - self.q).abs()
+    }
+}
+
 impl JointContext<'_> {
     fn sweep(&mut self, ji: usize, j: &KinJoint) -> JointSweep {
         let t0 = Instant::now();
@@ -482,17 +518,15 @@ impl JointContext<'_> {
             out.reason = Some("the moving links have no geometry to collide with anything".into());
             return out;
         }
-        let axis_w = self.axis_in_world(j);
-        let reach = self.reach(j, &moving, &axis_w);
-        let rotational = j.kind.is_rotational();
-        // Joint travel that moves the farthest surface point by one world unit.
-        let per_unit = if rotational {
-            1.0 / reach.max(1e-9)
-        } else {
-            1.0 / self.world.scale
-        };
-        out.tolerance_q = self.tol_w as f64 * per_unit;
         let r = self.reference[ji];
+        // The search range depends on the tolerance in joint units, which depends
+        // on the speed bound, which needs the range for prismatic followers: the
+        // leader's own bound gives the widest range, so it bounds the travel.
+        let (_, widest) = self.search_ranges(j, r, self.tol_w as f64 / self.lever(j, &moving));
+        let speed = self.surface_speed(ji, &moving, widest.1 - widest.0);
+        // Joint travel that moves the fastest surface point by one world unit.
+        let per_unit = 1.0 / speed.max(1e-9);
+        out.tolerance_q = self.tol_w as f64 * per_unit;
         let (limits, ends) = self.search_ranges(j, r, out.tolerance_q);
         out.searched = Some([ends.0, ends.1]);
         let mut free = [ends.0, ends.1];
@@ -618,31 +652,86 @@ impl JointContext<'_> {
             .collect()
     }
 
-    fn axis_in_world(&self, j: &KinJoint) -> (DVec3, DVec3) {
-        let poses = self.kin.link_poses(self.reference);
-        let parent = poses[j.parent].unwrap_or(DAffine3::IDENTITY);
-        let frame = parent * j.origin;
-        let axis = frame
-            .transform_vector3(j.axis.unwrap_or(DVec3::X))
-            .normalize_or_zero();
-        (frame.translation * self.world.scale, axis)
+    /// World units a moving point travels per unit of `j` through `j` alone: its
+    /// farthest vertex's distance from a revolute axis, one asset unit for a slide.
+    fn lever(&self, j: &KinJoint, moving: &[usize]) -> f64 {
+        let chain = [self.chain_joint(j, 1.0)];
+        if !j.kind.is_rotational() {
+            return self.world.scale;
+        }
+        let mut arm: f64 = 1e-9;
+        self.for_each_moving_vertex(moving, |_, p| {
+            arm = arm.max(speed::point_speed(&chain, p, self.world.scale, 0.0));
+        });
+        arm
     }
 
-    /// Farthest distance (world units) of any moving vertex from the joint axis.
-    fn reach(&self, _j: &KinJoint, moving: &[usize], (origin, axis): &(DVec3, DVec3)) -> f64 {
+    /// Bound (world units per unit of joint `ji`) on the speed of every moving
+    /// surface point, mimic followers included; `span` bounds the joint's travel.
+    fn surface_speed(&self, ji: usize, moving: &[usize], span: f64) -> f64 {
+        let followers = self.kin.followers(ji);
+        let gain = |s: usize| -> Option<f64> {
+            let j = self.kin.joints[s].as_ref()?;
+            if s == ji {
+                Some(1.0)
+            } else if followers.contains(&s) {
+                j.mimic.map(|(_, m, _)| m.abs())
+            } else {
+                None
+            }
+        };
+        let mut fastest: f64 = 0.0;
+        let mut chains: HashMap<usize, Vec<speed::ChainJoint>> = HashMap::new();
+        for &m in moving {
+            let mut chain = Vec::new();
+            let mut link = m;
+            while let Some(s) = self.kin.parent_joint[link] {
+                let Some(j) = self.kin.joints[s].as_ref() else {
+                    break;
+                };
+                if let Some(g) = gain(s) {
+                    chain.push(self.chain_joint(j, g));
+                }
+                link = j.parent;
+                if chain.len() > self.kin.joints.len() {
+                    break;
+                }
+            }
+            chain.reverse();
+            chains.insert(m, chain);
+        }
+        self.for_each_moving_vertex(moving, |m, p| {
+            let chain = &chains[&m];
+            fastest = fastest.max(speed::point_speed(chain, p, self.world.scale, span));
+        });
+        fastest
+    }
+
+    fn chain_joint(&self, j: &KinJoint, gain: f64) -> speed::ChainJoint {
         let poses = self.kin.link_poses(self.reference);
-        let mut r: f64 = 0.0;
+        let frame = poses[j.parent].unwrap_or(DAffine3::IDENTITY) * j.origin;
+        speed::ChainJoint {
+            origin: frame.translation * self.world.scale,
+            axis: frame
+                .transform_vector3(j.axis.unwrap_or(DVec3::X))
+                .normalize_or_zero(),
+            rotational: j.kind.is_rotational(),
+            gain,
+        }
+    }
+
+    /// Every vertex of the moving links at the reference pose, in world units.
+    fn for_each_moving_vertex(&self, moving: &[usize], mut f: impl FnMut(usize, DVec3)) {
+        let poses = self.kin.link_poses(self.reference);
         for &m in moving {
             let (Some(s), Some(p)) = (&self.world.shapes[m], poses[m]) else {
                 continue;
             };
             let p = DAffine3::from_mat3_translation(p.matrix3, p.translation * self.world.scale);
             for v in &s.vertices {
-                let w = p.transform_point3(v.as_dvec3()) - *origin;
-                r = r.max((w - *axis * w.dot(*axis)).length());
+                f(m, p.transform_point3(v.as_dvec3()));
             }
         }
-        r
     }
 
     /// Declared limits and how far to search in each direction: a quarter of the
@@ -668,6 +757,11 @@ impl JointContext<'_> {
 
     /// The first colliding value between `from` (collision-free) and `to`, to
     /// [`RESOLUTION`], with the pair that collides there.
+    ///
+    /// Conservative advancement per pair: a pair shown to be `d` apart cannot
+    /// touch before some surface point has moved `d`, so it is neither tested
+    /// nor re-measured until the joint has travelled that far; when every pair
+    /// is clear the sweep jumps to the nearest such horizon.
     fn first_contact(
         &mut self,
         ji: usize,
@@ -677,23 +771,66 @@ impl JointContext<'_> {
         per_unit: f64,
     ) -> Option<(f64, Hit)> {
         let dir = (to - from).signum();
+        let moving: HashSet<usize> = self.kin.moving_links(ji).into_iter().collect();
+        // Joint travel per world unit of relative surface motion: links that both
+        // move can approach each other twice as fast.
+        let rate: Vec<f64> = pairs
+            .iter()
+            .map(|p| {
+                let (a, b) = p.links();
+                if moving.contains(&a) && moving.contains(&b) {
+                    0.5 * per_unit
+                } else {
+                    per_unit
+                }
+            })
+            .collect();
+        let step = self.step_w * per_unit;
         let mut q = self.reference.to_vec();
         let mut last_free = from;
         let mut samples = 0;
+        let mut certificates = vec![
+            Certificate {
+                q: from,
+                clearance: 0.0,
+                target: INITIAL_TARGET_STEPS * self.step_w,
+                wait: 1,
+                due: 0,
+            };
+            pairs.len()
+        ];
+        let mut active: Vec<PairTest> = Vec::with_capacity(pairs.len());
         q[ji] = from;
         self.world.pose_links(&q);
         loop {
-            let gap = self.gap(pairs);
-            let advance = self.step_w.max(gap) * per_unit;
-            let next = if dir > 0.0 {
-                (last_free + advance).min(to)
-            } else {
-                (last_free - advance).max(to)
-            };
+            let left = (to - last_free).abs();
+            let mut horizon = f64::INFINITY;
+            for (i, &p) in pairs.iter().enumerate() {
+                let c = certificates[i];
+                if c.remaining(last_free, rate[i]) < step && samples >= c.due {
+                    // Measured at `last_free`, where the world is posed.
+                    let floor = USEFUL_CLEARANCE_STEPS * step / rate[i];
+                    certificates[i] =
+                        self.certify(p, &c, last_free, samples, floor, left / rate[i]);
+                }
+                horizon = horizon.min(certificates[i].remaining(last_free, rate[i]));
+            }
+            let advance = horizon.max(step).min(left);
+            let next = last_free + dir * advance;
+            active.clear();
+            active.extend(
+                pairs
+                    .iter()
+                    .zip(&certificates)
+                    .zip(&rate)
+                    .filter(|((_, c), r)| c.remaining(last_free, **r) <= advance)
+                    .map(|((p, _), _)| *p),
+            );
             q[ji] = next;
             self.world.pose_links(&q);
-            if let Some(hit) = self.colliding(pairs) {
-                return Some(self.bisect(ji, pairs, last_free, next, hit));
+            if let Some(hit) = self.colliding(&active) {
+                // Pairs certified through `next` are clear on the whole bracket.
+                return Some(self.bisect(ji, &active, last_free, next, hit));
             }
             samples += 1;
             if next == to || samples >= self.options.max_samples {
@@ -730,16 +867,70 @@ impl JointContext<'_> {
         (hit_q, hit)
     }
 
-    /// Lower bound (world units) on the distance between the tested pairs, from
-    /// their bounding boxes.
-    fn gap(&self, pairs: &[PairTest]) -> f64 {
-        pairs
-            .iter()
-            .map(|p| {
-                let (a, b) = p.links();
-                self.world.aabb_gap(a, b)
-            })
-            .fold(f64::INFINITY, f64::min)
+    /// Whether the pair's tested copies are at least `d` world units apart at
+    /// the current poses. Depth-tracked rest pairs overlap by construction: never.
+    fn apart(&mut self, p: PairTest, d: f64) -> bool {
+        let w = &mut *self.world;
+        let (plain, eroded, rest, other) = (
+            Variant::Plain,
+            Variant::ErodedFor,
+            Variant::RestPartFor,
+            Variant::OtherPartFor,
+        );
+        match p {
+            PairTest::Plain(a, b) => w.apart(a, plain, b, plain, d),
+            PairTest::Eroded(a, b) => {
+                w.apart(a, eroded(b), b, rest(a), d) && w.apart(a, plain, b, other(a), d)
+            }
+            PairTest::AwayFromRest(a, b) => w.apart(a, plain, b, other(a), d),
+            PairTest::Depth(..) => false,
+        }
+    }
+
+    /// Measures how far the pair is certainly clear at the current pose (sample
+    /// `sample`, joint value `q`), trying the distance the last measure suggested.
+    fn certify(
+        &mut self,
+        p: PairTest,
+        c: &Certificate,
+        q: f64,
+        sample: usize,
+        floor: f64,
+        cap: f64,
+    ) -> Certificate {
+        let target = c.target.min(cap).max(floor);
+        let boxes = match p {
+            PairTest::Plain(a, b) => self.world.aabb_gap(a, b),
+            _ => 0.0,
+        };
+        let clearance = if boxes >= target || self.apart(p, target) {
+            boxes.max(target)
+        } else {
+            0.0
+        };
+        if clearance > 0.0 {
+            return Certificate {
+                q,
+                clearance,
+                target: 2.0 * target,
+                wait: 1,
+                due: sample,
+            };
+        }
+        // Too close to prove the floor: wait longer each time before trying again.
+        let at_floor = target <= floor;
+        let wait = if at_floor {
+            (c.wait * 2).min(MAX_REMEASURE_WAIT)
+        } else {
+            1
+        };
+        Certificate {
+            q,
+            clearance: 0.0,
+            target: 0.25 * target,
+            wait,
+            due: sample + wait,
+        }
     }
 
     fn colliding(&mut self, pairs: &[PairTest]) -> Option<Hit> {

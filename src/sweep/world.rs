@@ -69,6 +69,7 @@ pub struct World {
     poses64: Vec<Option<DAffine3>>,
     pub pose_queries: usize,
     pub pair_tests: usize,
+    pub clearance_queries: usize,
     /// Distance (world units) a vertex must be inside another mesh to count as contained.
     pub contain_margin: f32,
 }
@@ -131,6 +132,7 @@ impl World {
             poses64: vec![None; n],
             pose_queries: 0,
             pair_tests: 0,
+            clearance_queries: 0,
             contain_margin: 0.0,
         })
     }
@@ -380,6 +382,24 @@ impl World {
         };
         match (sa.as_trimesh(), sb.as_trimesh()) {
             (Some(ma), Some(mb)) => super::exact::meshes_intersect(ma, &pa, mb, &pb),
+            _ => false,
+        }
+    }
+
+    /// Whether two copies are at least `d` world units apart at the last poses.
+    pub fn apart(&mut self, a: usize, va: Variant, b: usize, vb: Variant, d: f64) -> bool {
+        self.clearance_queries += 1;
+        let (Some(sa), Some(sb), Some(pa), Some(pb)) = (
+            self.variant_shape(a, va),
+            self.variant_shape(b, vb),
+            self.poses64[a],
+            self.poses64[b],
+        ) else {
+            // A copy that does not exist (no triangles on that side) is never hit.
+            return true;
+        };
+        match (sa.as_trimesh(), sb.as_trimesh()) {
+            (Some(ma), Some(mb)) => super::clearance::meshes_apart(ma, &pa, mb, &pb, d),
             _ => false,
         }
     }
