@@ -1,32 +1,93 @@
-//! Whether two posed triangle meshes are at least some distance apart, for
-//! conservative advancement: a pair that is `d` apart cannot touch before some
-//! surface point has moved `d`, so its exact test can wait until then.
+//! Whether two posed triangle meshes can meet within some joint travel, for
+//! conservative advancement: a pair whose surfaces are `d` apart cannot touch
+//! before the points facing each other have moved `d`, so its exact test can
+//! wait until then.
 //!
-//! A decision rather than the distance itself: only node pairs whose
-//! (conservatively carried) boxes come within `d` are opened, so the cost
-//! follows the geometry near the pair's closest approach, not the size of both
-//! meshes. Leaf pairs get the exact triangle–triangle distance in f64.
+//! The bound is local: a node of the moving mesh is charged only the speed of
+//! its own points ([`Motion`]), so a hinge pin turning in its bore, a knob on
+//! its shaft or a flap along its fold line earn long jumps even though the far
+//! edge of the same part moves fast. Only node pairs that could meet within the
+//! travel are opened, so the cost follows the geometry near the pair's closest
+//! approach. Leaf pairs get the exact triangle–triangle distance in f64.
 
 use super::exact::{BoxFrame, TriangleCache, corners, triangles_intersect};
-use glam::{DAffine3, DVec3};
+use super::speed::{ChainJoint, point_speed};
+use glam::{DAffine3, DVec3, Vec3};
+use rapier3d::parry::bounding_volume::Aabb;
 use rapier3d::parry::shape::TriMesh;
 
-/// Whether `a` posed at `pa` and `b` at `pb` are at least `d` apart everywhere
-/// (same units as the meshes). Never true for meshes that are closer.
-pub fn meshes_apart(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3, d: f64) -> bool {
+/// How a moving link's points move with the swept joint, in the link's own
+/// frame (world units): the chain of joints that follow the sweep above it.
+#[derive(Clone, Debug)]
+pub struct Motion {
+    pub chain: Vec<ChainJoint>,
+    /// One asset unit in world units.
+    pub unit: f64,
+    /// Bound on the swept joint's travel.
+    pub span: f64,
+}
+
+impl Motion {
+    /// Bound on the speed (world units per unit of joint travel) of every point
+    /// of a box in the link frame. One joint: the speed is convex in the point,
+    /// so its largest value is at a corner. Longer chains: the speed at the
+    /// centre plus the half diagonal times the Lipschitz constant of
+    /// [`point_speed`] (each revolute term is a distance, 1-Lipschitz, times its gain).
+    fn box_speed(&self, mins: Vec3, maxs: Vec3) -> f64 {
+        if let [joint] = self.chain.as_slice() {
+            let (lo, hi) = (mins.as_dvec3(), maxs.as_dvec3());
+            return (0..8)
+                .map(|i| {
+                    let corner = DVec3::new(
+                        if i & 1 == 0 { lo.x } else { hi.x },
+                        if i & 2 == 0 { lo.y } else { hi.y },
+                        if i & 4 == 0 { lo.z } else { hi.z },
+                    );
+                    point_speed(std::slice::from_ref(joint), corner, self.unit, self.span)
+                })
+                .fold(0.0, f64::max);
+        }
+        let centre = ((mins + maxs) * 0.5).as_dvec3();
+        let half = ((maxs - mins) * 0.5).as_dvec3().length();
+        let lipschitz: f64 = self
+            .chain
+            .iter()
+            .filter(|j| j.rotational)
+            .map(|j| j.gain)
+            .sum();
+        point_speed(&self.chain, centre, self.unit, self.span) + lipschitz * half
+    }
+}
+
+/// Whether `a` posed at `pa` and `b` at `pb` certainly stay apart while the
+/// swept joint travels `travel` either way, each mesh moving as its `Motion`
+/// says (`None`: it does not move). Never true for meshes that touch.
+pub fn meshes_apart(
+    a: &TriMesh,
+    pa: &DAffine3,
+    b: &TriMesh,
+    pb: &DAffine3,
+    travel: f64,
+    motion: [Option<&Motion>; 2],
+) -> bool {
     let ab = pa.inverse() * *pb;
     let (b_in_a, a_in_b) = (BoxFrame::new(&ab), BoxFrame::new(&ab.inverse()));
     // The f32 box transforms round; shrinking every box gap by this keeps the
     // pruning conservative (as the slack does in `meshes_intersect`).
     let slack = 1e-3
         + 1e-6 * (a.local_aabb().half_extents().length() + b.local_aabb().half_extents().length());
+    let reach = |ba: &Aabb, bb: &Aabb| {
+        let speed =
+            |m: Option<&Motion>, bx: &Aabb| m.map_or(0.0, |m| m.box_speed(bx.mins, bx.maxs));
+        travel * (speed(motion[0], ba) + speed(motion[1], bb))
+    };
     let mut cache_a = TriangleCache::default();
     let mut cache_b = TriangleCache::default();
     let bounded = |t: [DVec3; 3]| (t, t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
     let near = a.bvh().leaf_pairs(b.bvh(), |na, nb| {
         let (ba, bb) = (na.aabb(), nb.aabb());
         let gap = b_in_a.box_gap(&ba, &bb).max(a_in_b.box_gap(&bb, &ba)) - slack;
-        (gap as f64) < d
+        (gap as f64) < reach(&ba, &bb)
     });
     for (ia, ib) in near {
         let (ta, la, ha) = *cache_a
@@ -35,6 +96,7 @@ pub fn meshes_apart(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3, d: f
         let (tb, lb, hb) = *cache_b
             .entry(ib)
             .or_insert_with(|| bounded(corners(b, ib, &ab)));
+        let d = reach(&a.triangle(ia).local_aabb(), &b.triangle(ib).local_aabb());
         let box_gap = (la - hb).max(lb - ha).max(DVec3::ZERO).length();
         if box_gap < d && triangle_distance(&ta, &tb) < d {
             return false;
@@ -182,18 +244,85 @@ mod tests {
         };
         let (a, b) = (make(1.0), make(0.5));
         let pa = DAffine3::IDENTITY;
+        // b slides along x at unit speed: `travel` is then a distance.
+        let slide = Motion {
+            chain: vec![ChainJoint {
+                origin: DVec3::ZERO,
+                axis: DVec3::X,
+                rotational: false,
+                gain: 1.0,
+            }],
+            unit: 1.0,
+            span: 1.0,
+        };
+        let moving = [None, Some(&slide)];
         for gap in [0.01, 0.3, 2.0] {
             let pb = DAffine3::from_translation(DVec3::new(1.5 + gap, 0.2, -0.1));
-            assert!(meshes_apart(&a, &pa, &b, &pb, gap * 0.999), "gap {gap}");
-            assert!(!meshes_apart(&a, &pa, &b, &pb, gap * 1.001), "gap {gap}");
+            assert!(
+                meshes_apart(&a, &pa, &b, &pb, gap * 0.999, moving),
+                "gap {gap}"
+            );
+            assert!(
+                !meshes_apart(&a, &pa, &b, &pb, gap * 1.001, moving),
+                "gap {gap}"
+            );
         }
         let touching = DAffine3::from_translation(DVec3::new(1.5, 0.0, 0.0));
-        assert!(!meshes_apart(&a, &pa, &b, &touching, 1e-9));
+        assert!(!meshes_apart(&a, &pa, &b, &touching, 1e-9, moving));
         // Turned 45° about z, edge towards a: that edge is 0.5·√2 from b's centre.
         let turn = DAffine3::from_translation(DVec3::new(2.0, 0.0, 0.0))
             * DAffine3::from_rotation_z(std::f64::consts::FRAC_PI_4);
         let gap = 1.0 - 0.5 * 2f64.sqrt();
-        assert!(meshes_apart(&a, &pa, &b, &turn, gap * 0.999));
-        assert!(!meshes_apart(&a, &pa, &b, &turn, gap * 1.001));
+        assert!(meshes_apart(&a, &pa, &b, &turn, gap * 0.999, moving));
+        assert!(!meshes_apart(&a, &pa, &b, &turn, gap * 1.001, moving));
+    }
+
+    #[test]
+    fn a_pin_turning_in_its_bore_is_charged_its_own_slow_speed() {
+        use crate::mesh::primitive::cuboid;
+        // A 0.2-wide pin on the z axis, a plate 0.05 beyond its face at x = 0.1.
+        let pin = cuboid(glam::Vec3::new(0.2, 0.2, 1.0));
+        let pin = TriMesh::new(pin.vertices, pin.triangles).unwrap();
+        let plate = cuboid(glam::Vec3::new(0.1, 2.0, 2.0));
+        let plate = TriMesh::new(plate.vertices, plate.triangles).unwrap();
+        let at = DAffine3::from_translation(DVec3::new(0.2, 0.0, 0.0));
+        let hinge = |arm: f64| Motion {
+            chain: vec![ChainJoint {
+                origin: DVec3::new(arm, 0.0, 0.0),
+                axis: DVec3::Z,
+                rotational: true,
+                gain: 1.0,
+            }],
+            unit: 1.0,
+            span: 1.0,
+        };
+        // About its own axis the pin's corners move at 0.1·√2 per radian: 0.05
+        // of clearance lasts 0.35 rad. Hinged 10 away, the same gap lasts 5 mrad.
+        let own = hinge(0.0);
+        assert!(meshes_apart(
+            &pin,
+            &DAffine3::IDENTITY,
+            &plate,
+            &at,
+            0.3,
+            [Some(&own), None]
+        ));
+        let far = hinge(-10.0);
+        assert!(!meshes_apart(
+            &pin,
+            &DAffine3::IDENTITY,
+            &plate,
+            &at,
+            0.3,
+            [Some(&far), None]
+        ));
+        assert!(meshes_apart(
+            &pin,
+            &DAffine3::IDENTITY,
+            &plate,
+            &at,
+            0.004,
+            [Some(&far), None]
+        ));
     }
 }

@@ -20,6 +20,7 @@ pub mod world;
 use crate::model::Asset;
 use crate::model::kinematics::{KinJoint, Kinematics};
 use crate::model::urdf::JointType;
+use clearance::Motion;
 use glam::{DAffine3, DVec3};
 use rest::RestContact;
 use serde::Serialize;
@@ -440,40 +441,101 @@ impl PairTest {
     }
 }
 
+/// One query of a pair test. Each has its own clearance certificate: a rest
+/// pair's eroded copy stays a tolerance from its body all sweep long, while the
+/// rest of the same two links may be far apart and need no test for a while.
+#[derive(Clone, Copy)]
+struct Probe {
+    pair: PairTest,
+    kind: ProbeKind,
+}
+
+#[derive(Clone, Copy)]
+enum ProbeKind {
+    /// The surfaces of two copies meet; with `containment`, also one closed
+    /// mesh holding the other (containment implies overlapping boxes too).
+    Surfaces {
+        a: (usize, Variant),
+        b: (usize, Variant),
+        containment: bool,
+    },
+    /// Some sampled vertex of rest pair `rest` lies deeper than at rest by more
+    /// than the tolerance.
+    Depth { a: usize, b: usize, rest: usize },
+}
+
+impl PairTest {
+    fn probes(self) -> Vec<Probe> {
+        let surfaces = |a, b, containment| ProbeKind::Surfaces { a, b, containment };
+        let (plain, eroded, rest, other) = (
+            Variant::Plain,
+            Variant::ErodedFor,
+            Variant::RestPartFor,
+            Variant::OtherPartFor,
+        );
+        let kinds = match self {
+            PairTest::Plain(a, b) => vec![surfaces((a, plain), (b, plain), true)],
+            PairTest::Eroded(a, b) => vec![
+                surfaces((a, eroded(b)), (b, rest(a)), false),
+                surfaces((a, plain), (b, other(a)), false),
+            ],
+            PairTest::AwayFromRest(a, b) => vec![surfaces((a, plain), (b, other(a)), false)],
+            PairTest::Depth(a, b, r) => vec![
+                surfaces((a, plain), (b, other(a)), false),
+                ProbeKind::Depth { a, b, rest: r },
+            ],
+        };
+        kinds
+            .into_iter()
+            .map(|kind| Probe { pair: self, kind })
+            .collect()
+    }
+}
+
 struct Hit {
     test: PairTest,
 }
 
-/// Where a pair was last measured clear of contact, and by how much (world units).
+/// Where a probe was last measured, and how far the joint may travel from
+/// there (either way) before the probe could fire.
 #[derive(Clone, Copy)]
 struct Certificate {
     q: f64,
-    clearance: f64,
-    /// The distance to try to prove next time (world units): doubled after a
-    /// success, quartered after a failure.
+    travel: f64,
+    /// The travel to try to prove next time: doubled after a success,
+    /// quartered after a failure.
     target: f64,
-    /// A pair found too close to be worth skipping is measured again only after
+    /// A probe found too close to be worth skipping is measured again only after
     /// this many samples (doubling each time it stays close, up to
     /// [`MAX_REMEASURE_WAIT`]): measuring costs more than the test it would save.
     wait: usize,
     due: usize,
 }
 
-/// Longest wait, in samples, before re-measuring a pair that keeps being close.
+/// Longest wait, in samples, before re-measuring a probe that keeps being close.
 const MAX_REMEASURE_WAIT: usize = 32;
 
-/// A clearance below this many sampling steps is not worth certifying.
+/// A certificate shorter than this many sampling steps is not worth having.
 const USEFUL_CLEARANCE_STEPS: f64 = 2.0;
 
-/// The first clearance tried for a pair, in sampling steps.
+/// The first travel tried for a probe, in sampling steps.
 const INITIAL_TARGET_STEPS: f64 = 16.0;
 
 impl Certificate {
-    /// Joint travel past `at` over which the pair is still known to be clear, at
-    /// `rate` joint travel per world unit of surface motion (may be negative).
-    fn remaining(&self, at: f64, rate: f64) -> f64 {
-        self.clearance * rate - (at - self.q).abs()
+    /// Joint travel past `at` over which the probe still cannot fire (may be negative).
+    fn remaining(&self, at: f64) -> f64 {
+        self.travel - (at - self.q).abs()
     }
+}
+
+/// Limits of one measure, in joint travel: shorter than `floor` is useless, and
+/// nothing past `cap` is needed; `per_unit` converts world units to travel at
+/// the fastest surface speed.
+#[derive(Clone, Copy)]
+struct Bounds {
+    floor: f64,
+    cap: f64,
+    per_unit: f64,
 }
 
 impl JointContext<'_> {
@@ -523,12 +585,14 @@ impl JointContext<'_> {
         // on the speed bound, which needs the range for prismatic followers: the
         // leader's own bound gives the widest range, so it bounds the travel.
         let (_, widest) = self.search_ranges(j, r, self.tol_w as f64 / self.lever(j, &moving));
-        let speed = self.surface_speed(ji, &moving, widest.1 - widest.0);
+        let chains = self.chains(ji, &moving);
+        let speed = self.surface_speed(&chains, &moving, widest.1 - widest.0);
         // Joint travel that moves the fastest surface point by one world unit.
         let per_unit = 1.0 / speed.max(1e-9);
         out.tolerance_q = self.tol_w as f64 * per_unit;
         let (limits, ends) = self.search_ranges(j, r, out.tolerance_q);
         out.searched = Some([ends.0, ends.1]);
+        let motions = self.motions(&chains, widest.1 - widest.0);
         let mut free = [ends.0, ends.1];
         let mut contacts: [Option<Contact>; 2] = [None, None];
         let mut status = [Status::Ok, Status::Ok];
@@ -537,7 +601,7 @@ impl JointContext<'_> {
                 free[d] = r;
                 continue;
             }
-            match self.first_contact(ji, &pairs, r, end, per_unit) {
+            match self.first_contact(ji, &pairs, &motions, r, end, per_unit) {
                 None => {
                     status[d] = if (end - limit).abs() > CLASSIFY_SLACK * out.tolerance_q {
                         Status::FreePastLimit
@@ -666,9 +730,10 @@ impl JointContext<'_> {
         arm
     }
 
-    /// Bound (world units per unit of joint `ji`) on the speed of every moving
-    /// surface point, mimic followers included; `span` bounds the joint's travel.
-    fn surface_speed(&self, ji: usize, moving: &[usize], span: f64) -> f64 {
+    /// For every moving link, the joints above it that move with joint `ji`
+    /// (itself and its mimic followers), root first, at the reference pose in
+    /// world units.
+    fn chains(&self, ji: usize, moving: &[usize]) -> HashMap<usize, Vec<speed::ChainJoint>> {
         let followers = self.kin.followers(ji);
         let gain = |s: usize| -> Option<f64> {
             let j = self.kin.joints[s].as_ref()?;
@@ -680,31 +745,77 @@ impl JointContext<'_> {
                 None
             }
         };
-        let mut fastest: f64 = 0.0;
-        let mut chains: HashMap<usize, Vec<speed::ChainJoint>> = HashMap::new();
+        let mut chains = HashMap::new();
         for &m in moving {
             let mut chain = Vec::new();
             let mut link = m;
-            while let Some(s) = self.kin.parent_joint[link] {
-                let Some(j) = self.kin.joints[s].as_ref() else {
+            // Bounded walk: a malformed tree must not loop.
+            for _ in 0..self.kin.joints.len() {
+                let Some(j) = self.kin.parent_joint[link]
+                    .and_then(|s| Some((s, self.kin.joints[s].as_ref()?)))
+                else {
                     break;
                 };
-                if let Some(g) = gain(s) {
-                    chain.push(self.chain_joint(j, g));
+                if let Some(g) = gain(j.0) {
+                    chain.push(self.chain_joint(j.1, g));
                 }
-                link = j.parent;
-                if chain.len() > self.kin.joints.len() {
-                    break;
-                }
+                link = j.1.parent;
             }
             chain.reverse();
             chains.insert(m, chain);
         }
+        chains
+    }
+
+    /// Bound (world units per unit of the swept joint) on the speed of every
+    /// moving surface point; `span` bounds the joint's travel.
+    fn surface_speed(
+        &self,
+        chains: &HashMap<usize, Vec<speed::ChainJoint>>,
+        moving: &[usize],
+        span: f64,
+    ) -> f64 {
+        let mut fastest: f64 = 0.0;
         self.for_each_moving_vertex(moving, |m, p| {
             let chain = &chains[&m];
             fastest = fastest.max(speed::point_speed(chain, p, self.world.scale, span));
         });
         fastest
+    }
+
+    /// Each moving link's chain carried into the link's own frame, where its
+    /// meshes (and their BVH boxes) live.
+    fn motions(
+        &self,
+        chains: &HashMap<usize, Vec<speed::ChainJoint>>,
+        span: f64,
+    ) -> HashMap<usize, Motion> {
+        let poses = self.kin.link_poses(self.reference);
+        let scale = self.world.scale;
+        chains
+            .iter()
+            .filter_map(|(&m, chain)| {
+                let p = poses[m]?;
+                let to_local =
+                    DAffine3::from_mat3_translation(p.matrix3, p.translation * scale).inverse();
+                let chain = chain
+                    .iter()
+                    .map(|j| speed::ChainJoint {
+                        origin: to_local.transform_point3(j.origin),
+                        axis: to_local.transform_vector3(j.axis).normalize_or_zero(),
+                        ..*j
+                    })
+                    .collect();
+                Some((
+                    m,
+                    Motion {
+                        chain,
+                        unit: scale,
+                        span,
+                    },
+                ))
+            })
+            .collect()
     }
 
     fn chain_joint(&self, j: &KinJoint, gain: f64) -> speed::ChainJoint {
@@ -758,33 +869,22 @@ impl JointContext<'_> {
     /// The first colliding value between `from` (collision-free) and `to`, to
     /// [`RESOLUTION`], with the pair that collides there.
     ///
-    /// Conservative advancement per pair: a pair shown to be `d` apart cannot
-    /// touch before some surface point has moved `d`, so it is neither tested
-    /// nor re-measured until the joint has travelled that far; when every pair
-    /// is clear the sweep jumps to the nearest such horizon.
+    /// Conservative advancement per probe: a probe shown unable to meet within
+    /// some joint travel is neither tested nor re-measured until the joint has
+    /// moved that far; when every probe is certified the sweep jumps to the
+    /// nearest horizon. Otherwise samples are one step apart, and no surface
+    /// point moves more than the step length between them.
     fn first_contact(
         &mut self,
         ji: usize,
         pairs: &[PairTest],
+        motions: &HashMap<usize, Motion>,
         from: f64,
         to: f64,
         per_unit: f64,
     ) -> Option<(f64, Hit)> {
         let dir = (to - from).signum();
-        let moving: HashSet<usize> = self.kin.moving_links(ji).into_iter().collect();
-        // Joint travel per world unit of relative surface motion: links that both
-        // move can approach each other twice as fast.
-        let rate: Vec<f64> = pairs
-            .iter()
-            .map(|p| {
-                let (a, b) = p.links();
-                if moving.contains(&a) && moving.contains(&b) {
-                    0.5 * per_unit
-                } else {
-                    per_unit
-                }
-            })
-            .collect();
+        let probes: Vec<Probe> = pairs.iter().flat_map(|p| p.probes()).collect();
         let step = self.step_w * per_unit;
         let mut q = self.reference.to_vec();
         let mut last_free = from;
@@ -792,44 +892,46 @@ impl JointContext<'_> {
         let mut certificates = vec![
             Certificate {
                 q: from,
-                clearance: 0.0,
-                target: INITIAL_TARGET_STEPS * self.step_w,
+                travel: 0.0,
+                target: INITIAL_TARGET_STEPS * step,
                 wait: 1,
                 due: 0,
             };
-            pairs.len()
+            probes.len()
         ];
-        let mut active: Vec<PairTest> = Vec::with_capacity(pairs.len());
+        let mut active: Vec<Probe> = Vec::with_capacity(probes.len());
         q[ji] = from;
         self.world.pose_links(&q);
         loop {
             let left = (to - last_free).abs();
             let mut horizon = f64::INFINITY;
-            for (i, &p) in pairs.iter().enumerate() {
+            for (i, &p) in probes.iter().enumerate() {
                 let c = certificates[i];
-                if c.remaining(last_free, rate[i]) < step && samples >= c.due {
+                if c.remaining(last_free) < step && samples >= c.due {
                     // Measured at `last_free`, where the world is posed.
-                    let floor = USEFUL_CLEARANCE_STEPS * step / rate[i];
-                    certificates[i] =
-                        self.certify(p, &c, last_free, samples, floor, left / rate[i]);
+                    let bounds = Bounds {
+                        floor: USEFUL_CLEARANCE_STEPS * step,
+                        cap: left,
+                        per_unit,
+                    };
+                    certificates[i] = self.certify(p, &c, last_free, samples, motions, bounds);
                 }
-                horizon = horizon.min(certificates[i].remaining(last_free, rate[i]));
+                horizon = horizon.min(certificates[i].remaining(last_free));
             }
             let advance = horizon.max(step).min(left);
             let next = last_free + dir * advance;
             active.clear();
             active.extend(
-                pairs
+                probes
                     .iter()
                     .zip(&certificates)
-                    .zip(&rate)
-                    .filter(|((_, c), r)| c.remaining(last_free, **r) <= advance)
-                    .map(|((p, _), _)| *p),
+                    .filter(|(_, c)| c.remaining(last_free) <= advance)
+                    .map(|(p, _)| *p),
             );
             q[ji] = next;
             self.world.pose_links(&q);
             if let Some(hit) = self.colliding(&active) {
-                // Pairs certified through `next` are clear on the whole bracket.
+                // Probes certified through `next` are clear on the whole bracket.
                 return Some(self.bisect(ji, &active, last_free, next, hit));
             }
             samples += 1;
@@ -843,7 +945,7 @@ impl JointContext<'_> {
     fn bisect(
         &mut self,
         ji: usize,
-        pairs: &[PairTest],
+        probes: &[Probe],
         mut free: f64,
         mut hit_q: f64,
         mut hit: Hit,
@@ -856,7 +958,7 @@ impl JointContext<'_> {
             }
             q[ji] = mid;
             self.world.pose_links(&q);
-            match self.colliding(pairs) {
+            match self.colliding(probes) {
                 Some(h) => {
                     hit_q = mid;
                     hit = h;
@@ -867,118 +969,82 @@ impl JointContext<'_> {
         (hit_q, hit)
     }
 
-    /// Whether the pair's tested copies are at least `d` world units apart at
-    /// the current poses. Depth-tracked rest pairs overlap by construction: never.
-    fn apart(&mut self, p: PairTest, d: f64) -> bool {
-        let w = &mut *self.world;
-        let (plain, eroded, rest, other) = (
-            Variant::Plain,
-            Variant::ErodedFor,
-            Variant::RestPartFor,
-            Variant::OtherPartFor,
-        );
-        match p {
-            PairTest::Plain(a, b) => w.apart(a, plain, b, plain, d),
-            PairTest::Eroded(a, b) => {
-                w.apart(a, eroded(b), b, rest(a), d) && w.apart(a, plain, b, other(a), d)
-            }
-            PairTest::AwayFromRest(a, b) => w.apart(a, plain, b, other(a), d),
-            PairTest::Depth(..) => false,
-        }
-    }
-
-    /// Measures how far the pair is certainly clear at the current pose (sample
-    /// `sample`, joint value `q`), trying the distance the last measure suggested.
+    /// Measures, at the current pose (sample `sample`, joint value `q`), how far
+    /// the joint can travel before the probe could fire, trying the travel the
+    /// last measure suggested.
     fn certify(
         &mut self,
-        p: PairTest,
+        p: Probe,
         c: &Certificate,
         q: f64,
         sample: usize,
-        floor: f64,
-        cap: f64,
+        motions: &HashMap<usize, Motion>,
+        bounds: Bounds,
     ) -> Certificate {
-        let target = c.target.min(cap).max(floor);
-        let boxes = match p {
-            PairTest::Plain(a, b) => self.world.aabb_gap(a, b),
-            _ => 0.0,
+        let target = c.target.min(bounds.cap).max(bounds.floor);
+        let travel = match p.kind {
+            ProbeKind::Surfaces { a, b, .. } => {
+                let motion = [motions.get(&a.0), motions.get(&b.0)];
+                // Plain pairs far apart: their boxes' gap at the fastest speed is
+                // already a certificate, and costs no traversal.
+                let boxes = if a.1 == Variant::Plain && b.1 == Variant::Plain {
+                    let movers = motion.iter().filter(|m| m.is_some()).count() as f64;
+                    self.world.aabb_gap(a.0, b.0) * bounds.per_unit / movers.max(1.0)
+                } else {
+                    0.0
+                };
+                if boxes >= target || self.world.apart(a.0, a.1, b.0, b.1, target, motion) {
+                    boxes.max(target)
+                } else {
+                    0.0
+                }
+            }
+            // Depth probes watch an overlap: never certified.
+            ProbeKind::Depth { .. } => 0.0,
         };
-        let clearance = if boxes >= target || self.apart(p, target) {
-            boxes.max(target)
-        } else {
-            0.0
-        };
-        if clearance > 0.0 {
+        if travel > 0.0 {
             return Certificate {
                 q,
-                clearance,
+                travel,
                 target: 2.0 * target,
                 wait: 1,
                 due: sample,
             };
         }
         // Too close to prove the floor: wait longer each time before trying again.
-        let at_floor = target <= floor;
-        let wait = if at_floor {
+        let wait = if target <= bounds.floor {
             (c.wait * 2).min(MAX_REMEASURE_WAIT)
         } else {
             1
         };
         Certificate {
             q,
-            clearance: 0.0,
+            travel: 0.0,
             target: 0.25 * target,
             wait,
             due: sample + wait,
         }
     }
 
-    fn colliding(&mut self, pairs: &[PairTest]) -> Option<Hit> {
-        let test = |w: &mut World, a: (usize, Variant), b: (usize, Variant)| {
-            w.boxes_overlap(a.0, a.1, b.0, b.1) && w.intersects(a.0, a.1, b.0, b.1)
-        };
-        for &p in pairs {
-            let hit = match p {
-                PairTest::Plain(a, b) => {
-                    // Containment implies overlapping boxes too.
-                    self.world
-                        .boxes_overlap(a, Variant::Plain, b, Variant::Plain)
-                        && (self.world.intersects(a, Variant::Plain, b, Variant::Plain)
-                            || self.world.contains(a, b))
+    fn colliding(&mut self, probes: &[Probe]) -> Option<Hit> {
+        let tol = self.tol_w;
+        for p in probes {
+            let hit = match p.kind {
+                ProbeKind::Surfaces { a, b, containment } => {
+                    self.world.boxes_overlap(a.0, a.1, b.0, b.1)
+                        && (self.world.intersects(a.0, a.1, b.0, b.1)
+                            || (containment && self.world.contains(a.0, b.0)))
                 }
-                PairTest::Eroded(a, b) => {
-                    test(
-                        self.world,
-                        (a, Variant::ErodedFor(b)),
-                        (b, Variant::RestPartFor(a)),
-                    ) || test(
-                        self.world,
-                        (a, Variant::Plain),
-                        (b, Variant::OtherPartFor(a)),
-                    )
-                }
-                PairTest::AwayFromRest(a, b) => test(
-                    self.world,
-                    (a, Variant::Plain),
-                    (b, Variant::OtherPartFor(a)),
-                ),
-                PairTest::Depth(a, b, r) => {
-                    let tol = self.tol_w;
-                    test(
-                        self.world,
-                        (a, Variant::Plain),
-                        (b, Variant::OtherPartFor(a)),
-                    ) || match (
-                        self.world.vertex_depths(a, b, rest::DEPTH_SAMPLES),
-                        &self.rest[r].rest_depths,
-                    ) {
-                        (Some(now), Some(then)) => now.iter().zip(then).any(|(n, t)| *n > *t + tol),
-                        _ => false,
-                    }
-                }
+                ProbeKind::Depth { a, b, rest } => match (
+                    self.world.vertex_depths(a, b, rest::DEPTH_SAMPLES),
+                    &self.rest[rest].rest_depths,
+                ) {
+                    (Some(now), Some(then)) => now.iter().zip(then).any(|(n, t)| *n > *t + tol),
+                    _ => false,
+                },
             };
             if hit {
-                return Some(Hit { test: p });
+                return Some(Hit { test: p.pair });
             }
         }
         None

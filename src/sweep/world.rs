@@ -386,8 +386,17 @@ impl World {
         }
     }
 
-    /// Whether two copies are at least `d` world units apart at the last poses.
-    pub fn apart(&mut self, a: usize, va: Variant, b: usize, vb: Variant, d: f64) -> bool {
+    /// Whether two copies certainly stay apart while the swept joint travels
+    /// `travel` either way from the last poses, each moving as its `Motion` says.
+    pub fn apart(
+        &mut self,
+        a: usize,
+        va: Variant,
+        b: usize,
+        vb: Variant,
+        travel: f64,
+        motion: [Option<&super::clearance::Motion>; 2],
+    ) -> bool {
         self.clearance_queries += 1;
         let (Some(sa), Some(sb), Some(pa), Some(pb)) = (
             self.variant_shape(a, va),
@@ -399,7 +408,9 @@ impl World {
             return true;
         };
         match (sa.as_trimesh(), sb.as_trimesh()) {
-            (Some(ma), Some(mb)) => super::clearance::meshes_apart(ma, &pa, mb, &pb, d),
+            (Some(ma), Some(mb)) => {
+                super::clearance::meshes_apart(ma, &pa, mb, &pb, travel, motion)
+            }
             _ => false,
         }
     }
