@@ -57,6 +57,23 @@ pub fn is_closed(triangles: &[[u32; 3]]) -> bool {
 /// angle-weighted pseudo-normal (independent of how faces are split into triangles), lengthened where faces meet at an angle (a box corner
 /// moves √3·depth along the diagonal), at most 3·depth.
 pub fn erode(vertices: &[Vec3], triangles: &[[u32; 3]], depth: f32) -> Vec<Vec3> {
+    erode_along(vertices, &erosion_directions(vertices, triangles), depth)
+}
+
+/// Moves every vertex `depth` along its erosion direction (from [`erosion_directions`]).
+pub fn erode_along(vertices: &[Vec3], directions: &[Vec3], depth: f32) -> Vec<Vec3> {
+    vertices
+        .iter()
+        .zip(directions)
+        .map(|(v, d)| *v - *d * depth)
+        .collect()
+}
+
+/// Per vertex, the displacement per unit of erosion depth: the angle-weighted
+/// normal, lengthened so every face around the vertex moves by the full depth
+/// (up to 3x, at sharp corners). It does not depend on the depth, so callers
+/// trying several depths compute it once.
+pub fn erosion_directions(vertices: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
     let mut sum = vec![Vec3::ZERO; vertices.len()];
     let face_normals: Vec<Vec3> = triangles
         .iter()
@@ -92,10 +109,9 @@ pub fn erode(vertices: &[Vec3], triangles: &[[u32; 3]], depth: f32) -> Vec<Vec3>
             min_cos[i as usize] = min_cos[i as usize].min(c);
         }
     }
-    vertices
-        .iter()
-        .enumerate()
-        .map(|(i, v)| *v - avg[i] * (depth / min_cos[i].max(1.0 / 3.0)))
+    avg.iter()
+        .zip(&min_cos)
+        .map(|(a, c)| *a / c.max(1.0 / 3.0))
         .collect()
 }
 

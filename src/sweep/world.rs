@@ -34,6 +34,9 @@ pub struct LinkShape {
     pub closed: bool,
     pub from_visual: bool,
     pub shape: SharedShape,
+    /// Erosion direction per vertex, computed on first use: rest contacts try
+    /// several depths on the same link.
+    erosion: std::cell::OnceCell<Vec<Vec3>>,
 }
 
 /// Which copy of a link a shape is: the mesh itself, or the mesh eroded for
@@ -111,6 +114,7 @@ impl World {
                 closed,
                 from_visual,
                 shape,
+                erosion: Default::default(),
             }));
         }
         let n = shapes.len();
@@ -152,14 +156,7 @@ impl World {
         if self.eroded_shapes.contains_key(&(link, other)) {
             return true;
         }
-        let Some(s) = &self.shapes[link] else {
-            return false;
-        };
-        let Some(shape) = trimesh(
-            topology::erode(&s.vertices, &s.triangles, depth),
-            s.triangles.clone(),
-            false,
-        ) else {
+        let Some(shape) = self.shapes[link].as_ref().and_then(|s| eroded(s, depth)) else {
             return false;
         };
         self.eroded_shapes.insert((link, other), shape);
@@ -212,14 +209,7 @@ impl World {
     /// A throw-away eroded copy of `link`, for measuring rest overlaps with direct
     /// queries (`Variant::ErodedFor(PROBE)`).
     pub fn add_eroded_probe(&mut self, link: usize, depth: f32) -> bool {
-        let Some(s) = &self.shapes[link] else {
-            return false;
-        };
-        match trimesh(
-            topology::erode(&s.vertices, &s.triangles, depth),
-            s.triangles.clone(),
-            false,
-        ) {
+        match self.shapes[link].as_ref().and_then(|s| eroded(s, depth)) {
             Some(shape) => {
                 self.eroded_shapes.insert((link, PROBE), shape);
                 true
@@ -483,6 +473,24 @@ fn trimesh(vertices: Vec<Vec3>, triangles: Vec<[u32; 3]>, oriented: bool) -> Opt
         TriMeshFlags::empty()
     };
     SharedShape::trimesh_with_flags(vertices, triangles, flags).ok()
+}
+
+/// A copy of `s` eroded by `depth`. It has the same triangles, so the original's
+/// BVH is refitted to the moved vertices rather than built again: building was
+/// most of the time of checking small assets, as rest contacts try several depths.
+fn eroded(s: &LinkShape, depth: f32) -> Option<SharedShape> {
+    let directions = s
+        .erosion
+        .get_or_init(|| topology::erosion_directions(&s.vertices, &s.triangles));
+    let vertices = topology::erode_along(&s.vertices, directions, depth);
+    match s.shape.as_trimesh() {
+        Some(mesh) if mesh.vertices() == s.vertices.as_slice() => {
+            let mut copy = mesh.clone();
+            copy.set_vertices(&vertices);
+            Some(SharedShape::new(copy))
+        }
+        _ => trimesh(vertices, s.triangles.clone(), false),
+    }
 }
 
 fn to_pose(p: &DAffine3, scale: f64) -> Pose {
