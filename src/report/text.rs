@@ -58,14 +58,14 @@ pub fn render(
             movable,
             tris
         );
-        for line in &report.tree {
-            let indent = "  ".repeat(line.depth + 1);
+        let depths: Vec<usize> = report.tree.iter().map(|l| l.depth).collect();
+        for (line, guide) in report.tree.iter().zip(tree_guides(&depths)) {
             match &line.joint {
                 None => {
-                    let _ = writeln!(out, "  {indent}{}", line.link);
+                    let _ = writeln!(out, "    {guide}{}", line.link);
                 }
                 Some((j, kind)) => {
-                    let _ = writeln!(out, "  {indent}└─ {} [{j}: {kind}]", line.link);
+                    let _ = writeln!(out, "    {guide}{} [{j}: {kind}]", line.link);
                 }
             }
         }
@@ -85,6 +85,35 @@ pub fn render(
         report.timing_ms.total
     );
     out
+}
+
+/// The branch drawing before each line of a tree listed depth-first with its
+/// depths: `├─` for a link with a later sibling, `└─` for the last one, and a
+/// `│` column under every ancestor that still has siblings to come.
+fn tree_guides(depths: &[usize]) -> Vec<String> {
+    let is_last = |i: usize| {
+        depths[i + 1..]
+            .iter()
+            .take_while(|&&d| d >= depths[i])
+            .all(|&d| d != depths[i])
+    };
+    let mut open: Vec<bool> = Vec::new();
+    (0..depths.len())
+        .map(|i| {
+            let d = depths[i];
+            if d == 0 {
+                return String::new();
+            }
+            open.resize(d + 1, false);
+            let mut guide: String = (1..d)
+                .map(|k| if open[k] { "│  " } else { "   " })
+                .collect();
+            let last = is_last(i);
+            guide.push_str(if last { "└─ " } else { "├─ " });
+            open[d] = !last;
+            guide
+        })
+        .collect()
 }
 
 pub fn diagnostic(
@@ -187,4 +216,19 @@ pub fn sweep_table(sweep: &crate::sweep::SweepReport, style: Style) -> String {
         );
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tree_guides;
+
+    #[test]
+    fn siblings_branch_and_the_last_one_closes() {
+        // base ─ a ─ {b, c ─ d}, then e under base.
+        let guides = tree_guides(&[0, 1, 2, 2, 3, 1]);
+        assert_eq!(
+            guides,
+            ["", "├─ ", "│  ├─ ", "│  └─ ", "│     └─ ", "└─ "].map(String::from)
+        );
+    }
 }
