@@ -1,11 +1,11 @@
 //! Content hashes: what `--resume` keys results by.
 //!
-//! The hash covers the URDF's bytes and the bytes of every mesh file it
-//! references (resolved the way the loader resolves them), in the order they
-//! appear, so editing the URDF or any of its meshes changes it. Files a mesh
-//! refers to in turn (an `.mtl` beside an `.obj`, a `.bin` beside a `.gltf`)
-//! are not followed. A missing mesh hashes as "missing", so the asset is
-//! re-checked once the file appears.
+//! The hash covers the URDF's bytes, the bytes of every mesh file it
+//! references (resolved the way the loader resolves them) in the order they
+//! appear, and the files those meshes read geometry from (a `.gltf`'s external
+//! `.bin` buffers), so editing any of them changes it. An OBJ's `.mtl` is left
+//! out on purpose: materials change no result. A missing file hashes as
+//! "missing", so the asset is re-checked once the file appears.
 
 use crate::model::LoadOptions;
 use crate::model::urdf::{self, Geometry};
@@ -41,7 +41,22 @@ pub fn content_hash(path: &Path, load: &LoadOptions) -> Option<String> {
             }
             match load.packages.resolve(filename, urdf_dir) {
                 Ok(p) => match std::fs::read(&p) {
-                    Ok(data) => part(filename.as_bytes(), &data),
+                    Ok(data) => {
+                        part(filename.as_bytes(), &data);
+                        let side = crate::mesh::MeshFormat::from_path(&p)
+                            .map(|f| crate::mesh::geometry_side_files(&data, f, &p))
+                            .unwrap_or_default();
+                        for file in side {
+                            // Named relative to its mesh, so a moved dataset keeps its hashes.
+                            let dir = p.parent().unwrap_or(Path::new(""));
+                            let rel = file.strip_prefix(dir).unwrap_or(&file);
+                            let tag = format!("{filename}#{}", rel.display());
+                            match std::fs::read(&file) {
+                                Ok(data) => part(tag.as_bytes(), &data),
+                                Err(_) => part(tag.as_bytes(), b"missing"),
+                            }
+                        }
+                    }
                     Err(_) => part(filename.as_bytes(), b"missing"),
                 },
                 Err(_) => part(filename.as_bytes(), b"unresolved"),
@@ -70,4 +85,42 @@ pub fn config_fingerprint(options: &CheckOptions) -> String {
         options.load.asset_root,
     );
     blake3::hash(text.as_bytes()).to_hex()[..16].to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn follows_gltf_buffers_but_not_materials() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::write(
+            d.join("a.urdf"),
+            r#"<robot name="r"><link name="l"><visual><geometry><mesh filename="m.gltf"/></geometry></visual>
+               <collision><geometry><mesh filename="o.obj"/></geometry></collision></link></robot>"#,
+        )
+        .unwrap();
+        std::fs::write(
+            d.join("m.gltf"),
+            r#"{"asset":{"version":"2.0"},"buffers":[{"uri":"m%20data.bin","byteLength":4}]}"#,
+        )
+        .unwrap();
+        std::fs::write(d.join("m data.bin"), [0u8; 4]).unwrap();
+        std::fs::write(
+            d.join("o.obj"),
+            "mtllib o.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+        )
+        .unwrap();
+        std::fs::write(d.join("o.mtl"), "newmtl a\n").unwrap();
+        let hash = || content_hash(&d.join("a.urdf"), &LoadOptions::default()).unwrap();
+        let first = hash();
+        std::fs::write(d.join("o.mtl"), "newmtl b\n").unwrap();
+        assert_eq!(hash(), first, "a material edit changes no result");
+        std::fs::write(d.join("m data.bin"), [1u8; 4]).unwrap();
+        let edited = hash();
+        assert_ne!(edited, first, "the buffer holds the geometry");
+        std::fs::remove_file(d.join("m data.bin")).unwrap();
+        assert_ne!(hash(), edited, "a vanished buffer is a change too");
+    }
 }

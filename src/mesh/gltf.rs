@@ -13,7 +13,7 @@ use super::{LoadedMesh, MeshError, MeshErrorKind, TriMesh};
 use glam::{Affine3A, Mat3, Mat4, Vec3};
 use gltf::accessor::{DataType, Dimensions};
 use gltf::mesh::Mode;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Real hierarchies are shallow; a deeper one is almost certainly a cycle.
 const MAX_DEPTH: usize = 64;
@@ -147,6 +147,28 @@ fn load_buffers(
         .collect()
 }
 
+/// The external buffer files a glTF file at `path` reads its geometry from (none
+/// for GLB with a BIN chunk or `data:` buffers); empty when it does not parse.
+pub fn external_buffers(bytes: &[u8], path: &Path) -> Vec<PathBuf> {
+    let Ok(gltf::Gltf { document, .. }) = gltf::Gltf::from_slice_without_validation(bytes) else {
+        return Vec::new();
+    };
+    document
+        .buffers()
+        .filter_map(|b| match b.source() {
+            gltf::buffer::Source::Uri(uri) if !uri.starts_with("data:") => Some(beside(path, uri)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// A relative URI resolved against the directory of the file that names it.
+fn beside(path: &Path, uri: &str) -> PathBuf {
+    path.parent()
+        .unwrap_or(Path::new(""))
+        .join(percent_decode(uri))
+}
+
 fn read_uri(uri: &str, path: &Path) -> Result<Vec<u8>, MeshError> {
     if let Some(rest) = uri.strip_prefix("data:") {
         let (header, payload) = rest.split_once(',').unwrap_or((rest, ""));
@@ -162,10 +184,7 @@ fn read_uri(uri: &str, path: &Path) -> Result<Vec<u8>, MeshError> {
             MeshError::malformed(path, None, "buffer data URI is not valid base64")
         });
     }
-    let file = path
-        .parent()
-        .unwrap_or(Path::new(""))
-        .join(percent_decode(uri));
+    let file = beside(path, uri);
     std::fs::read(&file).map_err(|e| MeshError {
         path: path.to_path_buf(),
         kind: MeshErrorKind::Unreadable(format!(

@@ -235,6 +235,15 @@ pub fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
     load_bytes(&bytes, format, path)
 }
 
+/// Other files the geometry of the mesh at `path` is read from: a `.gltf`'s
+/// external buffers. An OBJ's `.mtl` is not one: materials change no result.
+pub fn geometry_side_files(bytes: &[u8], format: MeshFormat, path: &Path) -> Vec<PathBuf> {
+    match format {
+        MeshFormat::Gltf | MeshFormat::Glb => gltf::external_buffers(bytes, path),
+        MeshFormat::Obj | MeshFormat::Stl | MeshFormat::Collada => Vec::new(),
+    }
+}
+
 /// Decodes mesh bytes; `path` names the file in errors and locates side files
 /// (.mtl, external glTF buffers).
 pub fn load_bytes(bytes: &[u8], format: MeshFormat, path: &Path) -> Result<LoadedMesh, MeshError> {
