@@ -115,6 +115,10 @@ pub struct CheckArgs {
     /// [default: 0.0005 × the asset's bounding-box diagonal].
     #[arg(long, value_name = "LEN")]
     pub tolerance: Option<f64>,
+    /// Largest surface displacement between two sweep samples (asset units):
+    /// contacts briefer than this can be stepped over [default: 2 × tolerance].
+    #[arg(long, value_name = "LEN")]
+    pub step: Option<f64>,
     /// `warnings`: fail on warnings too.
     #[arg(long, value_enum)]
     pub deny: Option<Deny>,
@@ -444,6 +448,12 @@ fn check(args: CheckArgs) -> i32 {
             return EXIT_USAGE;
         }
     };
+    for (flag, value) in [("--tolerance", args.tolerance), ("--step", args.step)] {
+        if let Some(v) = value.filter(|v| !(*v > 0.0 && v.is_finite())) {
+            eprintln!("articheck: {flag} must be a positive length in asset units, got {v}");
+            return EXIT_USAGE;
+        }
+    }
     let check_options = CheckOptions {
         load: LoadOptions {
             packages: PackageMap::from_env(args.packages.clone()),
@@ -459,6 +469,7 @@ fn check(args: CheckArgs) -> i32 {
         },
         sweep: (!args.no_sweep).then(|| crate::sweep::SweepOptions {
             tolerance: args.tolerance,
+            step: args.step,
             ..Default::default()
         }),
     };

@@ -15,13 +15,18 @@ fn status_name(s: articheck::sweep::Status) -> String {
         .to_string()
 }
 
-fn check_scenario(urdf: &Path) -> Vec<String> {
+/// `step_fraction`: the sampling step as a fraction of the tolerance (`None`: the default).
+fn check_scenario(urdf: &Path, step_fraction: Option<f64>) -> Vec<String> {
     let truth: Value = serde_json::from_str(
         &std::fs::read_to_string(urdf.parent().unwrap().join("truth.json")).unwrap(),
     )
     .unwrap();
+    let tolerance = articheck::sweep::DEFAULT_TOLERANCE * truth["diagonal"].as_f64().unwrap();
     let options = CheckOptions {
-        sweep: Some(SweepOptions::default()),
+        sweep: Some(SweepOptions {
+            step: step_fraction.map(|f| f * tolerance),
+            ..SweepOptions::default()
+        }),
         ..Default::default()
     };
     let report = check_file(urdf, &options);
@@ -113,16 +118,30 @@ fn check_scenario(urdf: &Path) -> Vec<String> {
     problems
 }
 
-#[test]
-fn every_analytic_scenario_matches_its_truth() {
+fn all_scenarios_match(step_fraction: Option<f64>) {
     let dir = tempfile::tempdir().unwrap();
     let urdfs = articheck::scenario::generate("defaults", dir.path(), 0).unwrap();
     assert!(urdfs.len() >= 15, "{urdfs:?}");
-    let problems: Vec<String> = urdfs.iter().flat_map(|u| check_scenario(u)).collect();
+    let problems: Vec<String> = urdfs
+        .iter()
+        .flat_map(|u| check_scenario(u, step_fraction))
+        .collect();
     assert!(
         problems.is_empty(),
         "{} problem(s):\n{}",
         problems.len(),
         problems.join("\n")
     );
+}
+
+#[test]
+fn every_analytic_scenario_matches_its_truth() {
+    all_scenarios_match(None);
+}
+
+/// The default step (twice the tolerance) is not a lucky one: sampling eight
+/// times finer finds the same contacts.
+#[test]
+fn every_analytic_scenario_matches_its_truth_with_an_eight_times_finer_step() {
+    all_scenarios_match(Some(0.25));
 }

@@ -3,10 +3,9 @@
 //! contact in each direction is located by sampling then bisection.
 //!
 //! Sampling is dense enough that no surface point moves more than the step length
-//! (the tolerance by default) between two samples, except where the moving
-//! part's bounding box is farther than that from everything it is tested
-//! against, where the step grows to that distance (conservative advancement).
-//! Thin panels are therefore not tunnelled through.
+//! between two samples, so thin panels are not tunnelled through. Tests that a
+//! clearance certificate shows cannot fire are skipped (conservative
+//! advancement, [`clearance`]); when all are, the sweep jumps ahead.
 
 pub mod calibrate;
 pub mod clearance;
