@@ -119,6 +119,11 @@ pub struct CheckArgs {
     /// contacts briefer than this can be stepped over [default: 2 × tolerance].
     #[arg(long, value_name = "LEN")]
     pub step: Option<f64>,
+    /// Do not test adjacent links against each other (joined by a joint, links
+    /// without geometry bridged), as MoveIt, PyBullet and Genesis do by default:
+    /// robot descriptions let neighbouring hulls overlap around the joint.
+    #[arg(long)]
+    pub skip_adjacent: bool,
     /// `warnings`: fail on warnings too.
     #[arg(long, value_enum)]
     pub deny: Option<Deny>,
@@ -207,6 +212,12 @@ pub struct CalibrateArgs {
     /// Penetration (asset units) below which contact counts as touching.
     #[arg(long, value_name = "LEN")]
     pub tolerance: Option<f64>,
+    /// Largest surface displacement between two sweep samples (asset units).
+    #[arg(long, value_name = "LEN")]
+    pub step: Option<f64>,
+    /// Do not test adjacent links against each other (see `check --help`).
+    #[arg(long)]
+    pub skip_adjacent: bool,
     #[arg(long = "package", value_parser = parse_package)]
     pub packages: Vec<(String, PathBuf)>,
 }
@@ -448,11 +459,8 @@ fn check(args: CheckArgs) -> i32 {
             return EXIT_USAGE;
         }
     };
-    for (flag, value) in [("--tolerance", args.tolerance), ("--step", args.step)] {
-        if let Some(v) = value.filter(|v| !(*v > 0.0 && v.is_finite())) {
-            eprintln!("articheck: {flag} must be a positive length in asset units, got {v}");
-            return EXIT_USAGE;
-        }
+    if !lengths_are_positive(&[("--tolerance", args.tolerance), ("--step", args.step)]) {
+        return EXIT_USAGE;
     }
     let check_options = CheckOptions {
         load: LoadOptions {
@@ -470,6 +478,7 @@ fn check(args: CheckArgs) -> i32 {
         sweep: (!args.no_sweep).then(|| crate::sweep::SweepOptions {
             tolerance: args.tolerance,
             step: args.step,
+            skip_adjacent: args.skip_adjacent,
             ..Default::default()
         }),
     };
@@ -632,6 +641,9 @@ fn calibrate(args: CalibrateArgs) -> i32 {
         );
         return EXIT_USAGE;
     }
+    if !lengths_are_positive(&[("--tolerance", args.tolerance), ("--step", args.step)]) {
+        return EXIT_USAGE;
+    }
     let text = match std::fs::read_to_string(&args.urdf) {
         Ok(t) => t,
         Err(e) => {
@@ -646,6 +658,8 @@ fn calibrate(args: CalibrateArgs) -> i32 {
     let asset = crate::model::Asset::from_bytes(&args.urdf, text.as_bytes(), &load);
     let options = crate::sweep::SweepOptions {
         tolerance: args.tolerance,
+        step: args.step,
+        skip_adjacent: args.skip_adjacent,
         ..Default::default()
     };
     let Some(report) = crate::sweep::sweep_asset(&asset, &options) else {
@@ -899,4 +913,15 @@ fn export_gltf(args: ExportGltfArgs) -> i32 {
             EXIT_USAGE
         }
     }
+}
+
+/// Says which length flag is not a positive finite number, if any.
+fn lengths_are_positive(flags: &[(&str, Option<f64>)]) -> bool {
+    for (flag, value) in flags {
+        if let Some(v) = value.filter(|v| !(*v > 0.0 && v.is_finite())) {
+            eprintln!("articheck: {flag} must be a positive length in asset units, got {v}");
+            return false;
+        }
+    }
+    true
 }

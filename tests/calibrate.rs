@@ -139,3 +139,37 @@ fn calibrated_shared_asset_passes_the_sweep() {
         "label13's drawer limit passes through its cabinet"
     );
 }
+
+/// Lengths that cannot be a tolerance or a step are refused up front, naming the
+/// flag, with the usage exit code, by both commands that sweep.
+#[test]
+fn non_positive_lengths_are_usage_errors() {
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/door_small/door_small.urdf");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.urdf");
+    for (flag, value) in [("--step", "0"), ("--tolerance", "-1"), ("--step", "inf")] {
+        let arg = format!("{flag}={value}");
+        let check = articheck()
+            .args(["check", "--format", "json", &arg])
+            .arg(&urdf)
+            .output()
+            .unwrap();
+        let calibrate = articheck()
+            .arg("calibrate")
+            .arg(&urdf)
+            .arg("-o")
+            .arg(&out)
+            .arg(&arg)
+            .output()
+            .unwrap();
+        for o in [check, calibrate] {
+            assert_eq!(o.status.code(), Some(2), "{arg}");
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert!(
+                err.contains(flag) && err.contains("positive length"),
+                "{arg}: {err}"
+            );
+        }
+    }
+    assert!(!out.exists(), "nothing is written for a refused command");
+}

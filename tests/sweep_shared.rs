@@ -10,10 +10,14 @@ use articheck::sweep::{JointSweep, Status, SweepOptions};
 use std::path::{Path, PathBuf};
 
 fn sweep(path: &Path) -> AssetReport {
+    sweep_with(path, SweepOptions::default())
+}
+
+fn sweep_with(path: &Path, options: SweepOptions) -> AssetReport {
     check_file(
         path,
         &CheckOptions {
-            sweep: Some(SweepOptions::default()),
+            sweep: Some(options),
             ..Default::default()
         },
     )
@@ -151,5 +155,93 @@ fn hand_checked_expectations_on_shared_assets() {
             "{s:?}"
         );
         assert_ne!(s.status.upper, Status::NotSwept);
+    }
+}
+
+/// PR2 with MoveIt's adjacent pairs left out (`--skip-adjacent`), checked against
+/// the robot's own symmetry and its build.
+#[test]
+fn pr2_without_adjacent_pairs_keeps_the_real_collisions() {
+    let Some(root) = common::shared_assets() else {
+        return;
+    };
+    let urdf =
+        root.join("example-robot-data/pr2/example-robot-data/robots/pr2_description/urdf/pr2.urdf");
+    let all = sweep(&urdf);
+    let skip = sweep_with(
+        &urdf,
+        SweepOptions {
+            skip_adjacent: true,
+            ..SweepOptions::default()
+        },
+    );
+    // By default the elbow's hull grows into the upper arm's as soon as it bends
+    // (neighbouring hulls overlap around the joint); MoveIt would not test that pair.
+    let elbow = joint(&all, "r_elbow_flex_joint");
+    assert_eq!(elbow.status.lower, Status::LimitPastContact, "{elbow:?}");
+    let c = elbow.first_contact.lower.as_ref().unwrap();
+    assert_eq!(c.links, ["r_elbow_flex_link", "r_upper_arm_link"]);
+    assert_ne!(
+        joint(&skip, "r_elbow_flex_joint").status.lower,
+        Status::LimitPastContact
+    );
+    let setup = &skip.sweep.as_ref().unwrap().sweep_setup;
+    assert!(
+        setup
+            .skipped_adjacent
+            .contains(&["r_elbow_flex_link".into(), "r_upper_arm_link".into()]),
+        "{:?}",
+        setup.skipped_adjacent
+    );
+    // At the reference both arms point forward, grippers side by side: panning
+    // either shoulder inwards brings the two grippers' fingers together, at
+    // mirrored angles (the robot is left-right symmetric).
+    let right = joint(&skip, "r_shoulder_pan_joint");
+    let left = joint(&skip, "l_shoulder_pan_joint");
+    let (r, l) = (
+        right.first_contact.upper.as_ref().unwrap(),
+        left.first_contact.lower.as_ref().unwrap(),
+    );
+    assert_eq!(right.status.upper, Status::LimitPastContact);
+    assert_eq!(left.status.lower, Status::LimitPastContact);
+    assert!(
+        r.links[0].starts_with("r_gripper") && r.links[1].starts_with("l_gripper"),
+        "{r:?}"
+    );
+    assert!(
+        l.links[0].starts_with("l_gripper") && l.links[1].starts_with("r_gripper"),
+        "{l:?}"
+    );
+    assert!(
+        (r.q + l.q).abs() < 1e-3 && r.q > 0.2 && r.q < 0.4,
+        "right {} left {}",
+        r.q,
+        l.q
+    );
+    // The moving gripper reaches the other one where it stands, on the other
+    // side of the mid-plane, and the two contacts mirror each other.
+    assert!(
+        r.point[1] > 0.05 && (r.point[1] + l.point[1]).abs() < 0.01,
+        "{r:?} {l:?}"
+    );
+}
+
+/// HyQ's legs swing through their whole declared ranges without touching the
+/// trunk or each other, whether adjacent pairs are tested or not.
+#[test]
+fn hyq_legs_are_free_through_their_ranges() {
+    let Some(root) = common::shared_assets() else {
+        return;
+    };
+    let urdf = root.join("example-robot-data/hyq/example-robot-data/robots/hyq_description/robots/hyq_no_sensors.urdf");
+    let report = sweep(&urdf);
+    let sweeps = &report.sweep.as_ref().unwrap().sweeps;
+    assert_eq!(sweeps.len(), 12);
+    for s in sweeps {
+        assert_eq!(
+            (s.status.lower, s.status.upper),
+            (Status::FreePastLimit, Status::FreePastLimit),
+            "{s:?}"
+        );
     }
 }

@@ -73,8 +73,8 @@ pub fn config_fingerprint(options: &CheckOptions) -> String {
     let sweep = match &options.sweep {
         None => "no-sweep".to_string(),
         Some(s) => format!(
-            "sweep tol={:?} step={:?} max={}",
-            s.tolerance, s.step, s.max_samples
+            "sweep tol={:?} step={:?} max={} skip_adjacent={}",
+            s.tolerance, s.step, s.max_samples, s.skip_adjacent
         ),
     };
     let text = format!(

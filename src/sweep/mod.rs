@@ -7,6 +7,7 @@
 //! clearance certificate shows cannot fire are skipped (conservative
 //! advancement, [`clearance`]); when all are, the sweep jumps ahead.
 
+pub mod adjacency;
 pub mod calibrate;
 pub mod clearance;
 pub mod exact;
@@ -38,6 +39,10 @@ pub struct SweepOptions {
     pub step: Option<f64>,
     /// Samples per direction before giving up on a direction (then reported).
     pub max_samples: usize,
+    /// Leave out pairs of adjacent links (MoveIt's "Adjacent": joined by a joint,
+    /// bridging links without geometry), whose hulls robot descriptions let
+    /// overlap around the joint.
+    pub skip_adjacent: bool,
 }
 
 impl Default for SweepOptions {
@@ -46,6 +51,7 @@ impl Default for SweepOptions {
             tolerance: None,
             step: None,
             max_samples: 200_000,
+            skip_adjacent: false,
         }
     }
 }
@@ -130,6 +136,9 @@ pub struct SweepSetup {
     pub visual_geometry: Vec<String>,
     /// Links whose meshes are open shells: no containment test for them.
     pub open_meshes: Vec<String>,
+    /// Adjacent link pairs left out of every sweep (`--skip-adjacent`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub skipped_adjacent: Vec<[String; 2]>,
     /// World building, rest contacts and copies, before the first joint is swept.
     pub time_ms: f64,
 }
@@ -166,7 +175,12 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
     world.contain_margin = tol_w;
     world.set_configuration(&reference);
     let rigid = rigid_groups(kin);
-    let rest_contacts = find_rest_contacts(&mut world, kin, &rigid, tol_w);
+    let skipped = if options.skip_adjacent {
+        adjacency::adjacent_pairs(kin, &|l| world.has_shape(l))
+    } else {
+        HashSet::new()
+    };
+    let rest_contacts = find_rest_contacts(&mut world, kin, &rigid, &skipped, tol_w);
     let copies = find_copies(&world, &rest_contacts, tol_w);
     let rest_index: HashMap<(usize, usize), usize> = rest_contacts
         .iter()
@@ -186,6 +200,7 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
             reference: &reference,
             rest: &rest_contacts,
             rest_index: &rest_index,
+            skipped: &skipped,
             tol_w,
             step_w,
             options,
@@ -225,6 +240,19 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
             .collect(),
         visual_geometry: names(&|s| s.from_visual),
         open_meshes: names(&|s| !s.closed),
+        skipped_adjacent: {
+            let mut v: Vec<[String; 2]> = skipped
+                .iter()
+                .map(|&(a, b)| {
+                    // Alphabetical within each pair, as in an SRDF.
+                    let mut pair = [kin.link_names[a].clone(), kin.link_names[b].clone()];
+                    pair.sort();
+                    pair
+                })
+                .collect();
+            v.sort();
+            v
+        },
         time_ms: setup_ms,
     };
     let mut copies = copies;
@@ -320,6 +348,7 @@ fn find_rest_contacts(
     world: &mut World,
     kin: &Kinematics,
     rigid: &[usize],
+    skipped: &HashSet<(usize, usize)>,
     tol_w: f32,
 ) -> Vec<RestContact> {
     let candidates = world.candidates();
@@ -347,7 +376,7 @@ fn find_rest_contacts(
     let mut out = Vec::new();
     for (i, &a) in links.iter().enumerate() {
         for &b in &links[i + 1..] {
-            if rigid[a] == rigid[b] {
+            if rigid[a] == rigid[b] || skipped.contains(&key(a, b)) {
                 continue;
             }
             let overlapping = candidates.contains(&((a, Variant::Plain), (b, Variant::Plain)));
@@ -408,6 +437,8 @@ struct JointContext<'a> {
     reference: &'a [f64],
     rest: &'a [RestContact],
     rest_index: &'a HashMap<(usize, usize), usize>,
+    /// Pairs left out of every sweep (`skip_adjacent`).
+    skipped: &'a HashSet<(usize, usize)>,
     tol_w: f32,
     step_w: f64,
     options: &'a SweepOptions,
@@ -701,6 +732,7 @@ impl JointContext<'_> {
         }
         candidates
             .into_iter()
+            .filter(|&(a, b)| !self.skipped.contains(&key(a, b)))
             .map(|(a, b)| match self.rest_index.get(&key(a, b)) {
                 None => PairTest::Plain(a, b),
                 Some(&i) => {
