@@ -10,7 +10,7 @@
 //! travel are opened, so the cost follows the geometry near the pair's closest
 //! approach. Leaf pairs get the exact triangle–triangle distance in f64.
 
-use super::exact::{BoxFrame, TriangleCache, corners, triangles_intersect};
+use super::exact::{BoxFrame, LeafTriangles, triangles_intersect};
 use super::speed::{ChainJoint, point_speed};
 use glam::{DAffine3, DVec3, Vec3};
 use rapier3d::parry::bounding_volume::Aabb;
@@ -81,21 +81,14 @@ pub fn meshes_apart(
             |m: Option<&Motion>, bx: &Aabb| m.map_or(0.0, |m| m.box_speed(bx.mins, bx.maxs));
         travel * (speed(motion[0], ba) + speed(motion[1], bb))
     };
-    let mut cache_a = TriangleCache::default();
-    let mut cache_b = TriangleCache::default();
-    let bounded = |t: [DVec3; 3]| (t, t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
+    let mut leaves = LeafTriangles::new(a, b, ab);
     let near = a.bvh().leaf_pairs(b.bvh(), |na, nb| {
         let (ba, bb) = (na.aabb(), nb.aabb());
         let gap = b_in_a.box_gap(&ba, &bb).max(a_in_b.box_gap(&bb, &ba)) - slack;
         (gap as f64) < reach(&ba, &bb)
     });
     for (ia, ib) in near {
-        let (ta, la, ha) = *cache_a
-            .entry(ia)
-            .or_insert_with(|| bounded(corners(a, ia, &DAffine3::IDENTITY)));
-        let (tb, lb, hb) = *cache_b
-            .entry(ib)
-            .or_insert_with(|| bounded(corners(b, ib, &ab)));
+        let ((ta, la, ha), (tb, lb, hb)) = leaves.get(ia, ib);
         let d = reach(&a.triangle(ia).local_aabb(), &b.triangle(ib).local_aabb());
         let box_gap = (la - hb).max(lb - ha).max(DVec3::ZERO).length();
         if box_gap < d && triangle_distance(&ta, &tb) < d {
@@ -212,11 +205,8 @@ fn segment_closest(p1: DVec3, q1: DVec3, p2: DVec3, q2: DVec3) -> (DVec3, DVec3)
 
 #[cfg(test)]
 mod tests {
+    use super::super::exact::t;
     use super::*;
-
-    fn t(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [DVec3; 3] {
-        [DVec3::from(a), DVec3::from(b), DVec3::from(c)]
-    }
 
     #[test]
     fn triangle_distances_match_closed_forms() {

@@ -69,7 +69,46 @@ impl BoxFrame {
     }
 }
 
-pub(super) type TriangleCache = FxHashMap<u32, ([DVec3; 3], DVec3, DVec3)>;
+/// A triangle's corners in double precision with its bounding box.
+pub(super) type Bounded = ([DVec3; 3], DVec3, DVec3);
+
+/// The triangles of a leaf pair in `a`'s frame, each converted (and `b`'s
+/// carried over) once per query, not once per candidate pair: touching parts
+/// give thousands of pairs.
+pub(super) struct LeafTriangles<'m> {
+    a: &'m TriMesh,
+    b: &'m TriMesh,
+    ab: DAffine3,
+    cache_a: FxHashMap<u32, Bounded>,
+    cache_b: FxHashMap<u32, Bounded>,
+}
+
+impl<'m> LeafTriangles<'m> {
+    /// `ab`: `b`'s frame seen from `a`'s.
+    pub(super) fn new(a: &'m TriMesh, b: &'m TriMesh, ab: DAffine3) -> Self {
+        LeafTriangles {
+            a,
+            b,
+            ab,
+            cache_a: Default::default(),
+            cache_b: Default::default(),
+        }
+    }
+
+    pub(super) fn get(&mut self, ia: u32, ib: u32) -> (Bounded, Bounded) {
+        let bounded = |t: [DVec3; 3]| (t, t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
+        let (a, b, ab) = (self.a, self.b, self.ab);
+        let ta = *self
+            .cache_a
+            .entry(ia)
+            .or_insert_with(|| bounded(corners(a, ia, &DAffine3::IDENTITY)));
+        let tb = *self
+            .cache_b
+            .entry(ib)
+            .or_insert_with(|| bounded(corners(b, ib, &ab)));
+        (ta, tb)
+    }
+}
 
 /// Whether mesh `a` posed at `pa` and mesh `b` at `pb` share a point (f64 poses
 /// in the same units as the meshes).
@@ -79,11 +118,7 @@ pub fn meshes_intersect(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3) 
     // Loosen boxes so f32 rounding of the relative pose cannot drop a true pair.
     let slack = 1e-3
         + 1e-6 * (a.local_aabb().half_extents().length() + b.local_aabb().half_extents().length());
-    // Each triangle is converted (and b's transformed) once per call, not once
-    // per candidate pair: touching parts give thousands of pairs.
-    let mut cache_a = TriangleCache::default();
-    let mut cache_b = TriangleCache::default();
-    let bounded = |t: [DVec3; 3]| (t, t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
+    let mut leaves = LeafTriangles::new(a, b, ab);
     // A box turned into the other frame is loose by up to √3; testing both ways
     // (each conservative) prunes far more candidate pairs under rotation.
     for (ia, ib) in a.bvh().leaf_pairs(b.bvh(), |na, nb| {
@@ -101,12 +136,7 @@ pub fn meshes_intersect(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3) 
                 .filter(|_| sb > 4.0 * sa)
                 .is_none_or(|ib| a_in_b.crosses_plane(&ba, b, ib, slack))
     }) {
-        let (ta, la, ha) = *cache_a
-            .entry(ia)
-            .or_insert_with(|| bounded(corners(a, ia, &DAffine3::IDENTITY)));
-        let (tb, lb, hb) = *cache_b
-            .entry(ib)
-            .or_insert_with(|| bounded(corners(b, ib, &ab)));
+        let ((ta, la, ha), (tb, lb, hb)) = leaves.get(ia, ib);
         if la.cmple(hb).all() && lb.cmple(ha).all() && triangles_intersect(&ta, &tb) {
             return true;
         }
@@ -114,7 +144,7 @@ pub fn meshes_intersect(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3) 
     false
 }
 
-pub(super) fn corners(m: &TriMesh, i: u32, t: &DAffine3) -> [DVec3; 3] {
+fn corners(m: &TriMesh, i: u32, t: &DAffine3) -> [DVec3; 3] {
     let tri = m.triangle(i);
     [tri.a, tri.b, tri.c].map(|p| t.transform_point3(p.as_dvec3()))
 }
@@ -233,13 +263,15 @@ fn point_in_triangle(p: (f64, f64), t: &[(f64, f64)]) -> bool {
     (a >= 0.0 && b >= 0.0 && c >= 0.0) || (a <= 0.0 && b <= 0.0 && c <= 0.0)
 }
 
+/// A triangle from three corners, for tests.
+#[cfg(test)]
+pub(super) fn t(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [DVec3; 3] {
+    [DVec3::from(a), DVec3::from(b), DVec3::from(c)]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn t(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [DVec3; 3] {
-        [DVec3::from(a), DVec3::from(b), DVec3::from(c)]
-    }
 
     #[test]
     fn crossing_touching_separated_and_coplanar_triangles() {

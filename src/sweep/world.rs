@@ -11,7 +11,8 @@ use crate::model::Asset;
 use crate::model::Kinematics;
 use glam::{DAffine3, Vec3};
 use rapier3d::geometry::{
-    ActiveCollisionTypes, ColliderBuilder, ColliderHandle, ColliderSet, SharedShape, TriMeshFlags,
+    ActiveCollisionTypes, ColliderBuilder, ColliderHandle, ColliderSet, SharedShape, TriMesh,
+    TriMeshFlags,
 };
 use rapier3d::parry::bounding_volume::BoundingVolume;
 use rapier3d::parry::math::Pose;
@@ -359,25 +360,28 @@ impl World {
         }
     }
 
+    /// Two copies' triangle meshes and their f64 poses at the last configuration;
+    /// `None` when either copy does not exist (no triangles on that side).
+    fn posed_meshes(
+        &self,
+        a: (usize, Variant),
+        b: (usize, Variant),
+    ) -> Option<(&TriMesh, DAffine3, &TriMesh, DAffine3)> {
+        let ma = self.variant_shape(a.0, a.1)?.as_trimesh()?;
+        let mb = self.variant_shape(b.0, b.1)?.as_trimesh()?;
+        Some((ma, self.poses64[a.0]?, mb, self.poses64[b.0]?))
+    }
+
     /// Direct surface test of two copies at the last poses.
     pub fn intersects(&mut self, a: usize, va: Variant, b: usize, vb: Variant) -> bool {
         self.pair_tests += 1;
-        let (Some(sa), Some(sb), Some(pa), Some(pb)) = (
-            self.variant_shape(a, va),
-            self.variant_shape(b, vb),
-            self.poses64[a],
-            self.poses64[b],
-        ) else {
-            return false;
-        };
-        match (sa.as_trimesh(), sb.as_trimesh()) {
-            (Some(ma), Some(mb)) => super::exact::meshes_intersect(ma, &pa, mb, &pb),
-            _ => false,
-        }
+        self.posed_meshes((a, va), (b, vb))
+            .is_some_and(|(ma, pa, mb, pb)| super::exact::meshes_intersect(ma, &pa, mb, &pb))
     }
 
     /// Whether two copies certainly stay apart while the swept joint travels
     /// `travel` either way from the last poses, each moving as its `Motion` says.
+    /// A copy that does not exist is never hit.
     pub fn apart(
         &mut self,
         a: usize,
@@ -388,21 +392,10 @@ impl World {
         motion: [Option<&super::clearance::Motion>; 2],
     ) -> bool {
         self.clearance_queries += 1;
-        let (Some(sa), Some(sb), Some(pa), Some(pb)) = (
-            self.variant_shape(a, va),
-            self.variant_shape(b, vb),
-            self.poses64[a],
-            self.poses64[b],
-        ) else {
-            // A copy that does not exist (no triangles on that side) is never hit.
-            return true;
-        };
-        match (sa.as_trimesh(), sb.as_trimesh()) {
-            (Some(ma), Some(mb)) => {
+        self.posed_meshes((a, va), (b, vb))
+            .is_none_or(|(ma, pa, mb, pb)| {
                 super::clearance::meshes_apart(ma, &pa, mb, &pb, travel, motion)
-            }
-            _ => false,
-        }
+            })
     }
 
     fn variant_shape(&self, link: usize, variant: Variant) -> Option<&SharedShape> {
