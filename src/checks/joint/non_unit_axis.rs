@@ -5,7 +5,7 @@ pub static RULE: Rule = Rule {
     name: "non-unit-axis",
     severity: Severity::Warning,
     summary: "A joint axis does not have unit length.",
-    why: "Tools disagree on what it means. KDL (robot_state_publisher, MoveIt) and MuJoCo normalise it; yourdfpy, PyBullet and SAPIEN move |axis|·q, so a prismatic axis `0 0 0.1` with upper 0.88 travels 0.88 in one tool and 0.088 in another. articheck normalises, like the URDF spec's 'normalized' wording and KDL.",
+    why: "Tools disagree on what it means. KDL (robot_state_publisher, MoveIt) and MuJoCo normalise it; yourdfpy, PyBullet and SAPIEN move |axis|·q (measured for `0 0 0.1` at q = 1: PyBullet 3.2.7 and yourdfpy 0.0.60 put the child at 0.1, MuJoCo 4.0.1 at 1.0; SAPIEN not measured), so a prismatic axis `0 0 0.1` with upper 0.88 travels 0.88 in one tool and 0.088 in another. articheck normalises, like the URDF spec's 'normalized' wording and KDL.",
     example: "<axis xyz=\"0 0 0.1\"/>",
     fix: "Write the unit vector (here `0 0 1`) and, if the shorter travel was intended, scale the limits instead.",
 };
