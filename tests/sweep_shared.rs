@@ -65,6 +65,21 @@ fn every_shared_asset_sweeps_without_error() {
             .sweep
             .as_ref()
             .unwrap_or_else(|| panic!("{}: no sweep", r.asset.display()));
+        // A rest pair the sweep cannot measure is never silently dropped.
+        for rc in sweep
+            .rest_contacts
+            .iter()
+            .filter(|c| !c.tracked && !c.contained)
+        {
+            assert!(
+                r.diagnostics.iter().any(|d| d.code == "C008"
+                    && d.message.contains(&format!("`{}`", rc.links[0]))
+                    && d.message.contains(&format!("`{}`", rc.links[1]))),
+                "{}: untracked rest pair {:?} without C008",
+                r.asset.display(),
+                rc.links
+            );
+        }
         for s in &sweep.sweeps {
             for c in [&s.first_contact.upper, &s.first_contact.lower]
                 .into_iter()
@@ -146,6 +161,16 @@ fn hand_checked_expectations_on_shared_assets() {
         .find(|s| s.kind == "prismatic")
         .unwrap();
     assert!((cap.reference + 0.008).abs() < 1e-12, "{cap:?}");
+    // The microwave's open-shell door cuts through the body's front at rest: the
+    // pair cannot be measured, and the report says so instead of calling the door free.
+    let microwave = sweep(&root.join("kitchen-models/7167_microwave/mobility.urdf"));
+    assert!(
+        microwave.diagnostics.iter().any(|d| d.code == "C008"
+            && d.message.contains("`link_0`")
+            && d.message.contains("`link_3`")),
+        "{:?}",
+        microwave.diagnostics
+    );
     // The continuous pendulum joints are swept a full turn each way.
     let pendulum = sweep(&root.join("example-robot-data/double_pendulum_continuous/example-robot-data/robots/double_pendulum_description/urdf/double_pendulum_continuous.urdf"));
     for s in &pendulum.sweep.as_ref().unwrap().sweeps {

@@ -54,6 +54,16 @@ pub static REST_OVERLAP: Rule = Rule {
     fix: "Shrink or move one of the parts; touching (within the tolerance) is fine.",
 };
 
+pub static REST_PAIR_UNCHECKED: Rule = Rule {
+    code: "C008",
+    name: "rest-pair-unchecked",
+    severity: Severity::Warning,
+    summary: "Two links overlap at rest as open shells in a way the sweep cannot measure, so they are not tested against each other.",
+    why: "Open shells (most PartNet meshes) have no inside: no erosion separates the pair and no vertex lies deep in anything, so articheck cannot tell a growing overlap from the rest one. Rather than guess (an open-shell door's hinge edge grazing its frame would read as a collision), it leaves the pair out of the sweep, and says so: a collision between these two links, such as a door swung through its own body, goes unreported.",
+    example: "a PartNet microwave door whose open-shell panel cuts through the body's front frame at rest",
+    fix: "Give the links closed (watertight) collision meshes, or move the part so it only touches the other link at rest; either makes the pair measurable.",
+};
+
 pub static FREE_PAST_LIMIT: Rule = Rule {
     code: "C006",
     name: "free-past-limit",
@@ -80,6 +90,7 @@ pub static ALL: &[&Rule] = &[
     &GHOST_DUPLICATE,
     &FUSED_PART,
     &REST_OVERLAP,
+    &REST_PAIR_UNCHECKED,
     &FREE_PAST_LIMIT,
     &NOT_SWEPT,
 ];
@@ -219,6 +230,21 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                 None,
             ),
             _ => {}
+        }
+        if !r.tracked && !r.contained {
+            push(
+                &REST_PAIR_UNCHECKED,
+                Subject::LinkPair(r.links[0].clone(), r.links[1].clone()),
+                None,
+                format!(
+                    "links `{}` and `{}` overlap at rest as open shells; the overlap cannot be measured, so no sweep tests this pair",
+                    r.links[0], r.links[1]
+                ),
+                Some(
+                    "statuses of the joints that move one of them say nothing about the other"
+                        .into(),
+                ),
+            );
         }
     }
     for c in &report.copies {
