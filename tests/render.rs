@@ -500,6 +500,18 @@ fn contact_sheet_layout_and_captions() {
     assert_eq!(sheet.get(opts.gap, opts.gap), [255, 0, 0]);
     let text = sheet.data.chunks(3).filter(|c| *c == opts.text_rgb).count();
     assert!(text > 5 * 20, "captions drawn ({text} text pixels)");
+    // A caption wider than its tile wraps: the band grows by one line, and the
+    // sheet holds more caption pixels than the same caption cut at the tile width.
+    // 40-pixel tiles hold three characters a line: "ABC DEF" takes two.
+    let mut long = tiles.clone();
+    long[0].caption = "ABC DEF".into();
+    let wrapped = contact_sheet(&long, &opts);
+    let line = 9 * opts.text_scale;
+    assert_eq!(wrapped.height, sheet.height + 2 * line);
+    let mut cut = tiles.clone();
+    cut[0].caption = "ABC".into();
+    let pixels = |s: &RgbImage| s.data.chunks(3).filter(|c| *c == opts.text_rgb).count();
+    assert!(pixels(&wrapped) > pixels(&contact_sheet(&cut, &opts)));
 }
 
 /// A lone plane sees nothing above it (visibility 1); where a box stands on a floor, floor

@@ -38,33 +38,64 @@ const GLYPH_W: u32 = 5;
 const GLYPH_H: u32 = 7;
 const ADVANCE: u32 = 6;
 
-/// Tiles in row-major order, every cell sized to the largest tile plus a caption band.
+/// Tiles in row-major order, every cell sized to the largest tile plus a caption
+/// band tall enough for the longest caption wrapped to the cell's width.
 pub fn contact_sheet(tiles: &[Tile], opts: &SheetOptions) -> RgbImage {
     let columns = opts.columns.clamp(1, tiles.len().max(1));
     let rows = tiles.len().div_ceil(columns);
     let cell_w = tiles.iter().map(|t| t.image.width).max().unwrap_or(0);
-    let band = GLYPH_H * opts.text_scale + 2 * opts.gap;
+    let max_chars = (cell_w / (ADVANCE * opts.text_scale)).max(1) as usize;
+    let captions: Vec<Vec<String>> = tiles.iter().map(|t| wrap(&t.caption, max_chars)).collect();
+    let lines = captions.iter().map(Vec::len).max().unwrap_or(1).max(1) as u32;
+    // Lines are a glyph plus two rows apart; one line keeps the band it always had.
+    let line_h = (GLYPH_H + 2) * opts.text_scale;
+    let band = lines * line_h - 2 * opts.text_scale + 2 * opts.gap;
     let cell_h = tiles.iter().map(|t| t.image.height).max().unwrap_or(0) + band;
     let width = opts.gap + columns as u32 * (cell_w + opts.gap);
     let height = opts.gap + rows as u32 * (cell_h + opts.gap);
     let mut sheet = RgbImage::new(width, height, opts.background);
-    for (i, tile) in tiles.iter().enumerate() {
+    for (i, (tile, caption)) in tiles.iter().zip(&captions).enumerate() {
         let x = opts.gap + (i % columns) as u32 * (cell_w + opts.gap);
         let y = opts.gap + (i / columns) as u32 * (cell_h + opts.gap);
         sheet.blit(&tile.image, x, y);
-        let text_y = y + tile.image.height + opts.gap;
-        let max_chars = (cell_w / (ADVANCE * opts.text_scale)) as usize;
-        let caption: String = tile.caption.chars().take(max_chars).collect();
-        draw_text(
-            &mut sheet,
-            x,
-            text_y,
-            &caption,
-            opts.text_scale,
-            opts.text_rgb,
-        );
+        for (k, line) in caption.iter().enumerate() {
+            let text_y = y + tile.image.height + opts.gap + k as u32 * line_h;
+            draw_text(&mut sheet, x, text_y, line, opts.text_scale, opts.text_rgb);
+        }
     }
     sheet
+}
+
+/// `text` broken at spaces into lines of at most `width` characters (a longer
+/// word is split), so no part of a caption is lost.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        let mut word: Vec<char> = word.chars().collect();
+        while word.len() > width {
+            if !line.is_empty() {
+                lines.push(std::mem::take(&mut line));
+            }
+            lines.push(word.drain(..width).collect());
+        }
+        let word: String = word.into_iter().collect();
+        let fits =
+            line.chars().count() + usize::from(!line.is_empty()) + word.chars().count() <= width;
+        if !fits && !line.is_empty() {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !word.is_empty() {
+            if !line.is_empty() {
+                line.push(' ');
+            }
+            line.push_str(&word);
+        }
+    }
+    if !line.is_empty() || lines.is_empty() {
+        lines.push(line);
+    }
+    lines
 }
 
 /// Draws `text` with its top-left at `(x, y)`, clipped to the image.
@@ -156,3 +187,25 @@ const GLYPHS: &[(char, [u8; 7])] = &[
     ('#', [0x0a, 0x0a, 0x1f, 0x0a, 0x1f, 0x0a, 0x0a]),
     ('?', [0x0e, 0x11, 0x01, 0x02, 0x04, 0x00, 0x04]),
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::wrap;
+
+    #[test]
+    fn captions_wrap_at_spaces_and_lose_nothing() {
+        assert_eq!(
+            wrap("limit upper 90.0 deg (past)", 12),
+            ["limit upper", "90.0 deg", "(past)"]
+        );
+        assert_eq!(wrap("short", 12), ["short"]);
+        assert_eq!(wrap("", 12), [""]);
+        // A word longer than the line is split, not dropped.
+        let long = wrap("contact r_gripper_l_finger_tip_link", 10);
+        assert!(long.iter().all(|l| l.chars().count() <= 10), "{long:?}");
+        assert_eq!(
+            long.concat().replace(' ', ""),
+            "contactr_gripper_l_finger_tip_link"
+        );
+    }
+}
