@@ -950,7 +950,12 @@ impl JointContext<'_> {
                 horizon = horizon.min(certificates[i].remaining(last_free));
             }
             let advance = horizon.max(step).min(left);
-            let next = last_free + dir * advance;
+            // Clamped, so the last sample lands on `to` exactly.
+            let next = if dir > 0.0 {
+                (last_free + advance).min(to)
+            } else {
+                (last_free - advance).max(to)
+            };
             active.clear();
             active.extend(
                 probes
