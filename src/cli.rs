@@ -7,7 +7,7 @@ use crate::pipeline::CheckOptions;
 use crate::report::{self, Gate};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::{IsTerminal, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Exit codes: 0 every asset passed, 1 some asset failed, 2 the tool could not run.
 pub const EXIT_PASS: i32 = 0;
@@ -498,7 +498,10 @@ fn check(args: CheckArgs) -> i32 {
                 Ok((records, _)) => {
                     options.prior = records
                         .into_iter()
-                        .map(|r| (r.view.asset.clone(), r))
+                        .map(|r| {
+                            let key = crate::batch::runner::resume_key(Path::new(&r.view.asset));
+                            (key, r)
+                        })
                         .collect();
                 }
                 Err(e) => {

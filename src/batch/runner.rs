@@ -12,7 +12,7 @@ use super::record::Record;
 use crate::pipeline::CheckOptions;
 use crate::report::AssetReport;
 use std::collections::HashMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
@@ -28,9 +28,9 @@ pub struct BatchOptions {
     pub jobs: usize,
     pub timeout: Option<Duration>,
     pub check: Arc<CheckOptions>,
-    /// Stored results by asset path as written in the record (`--resume`):
-    /// reused when hash and config match. Paths are compared as strings, so
-    /// resume from the same working directory with the same arguments.
+    /// Stored results by [`resume_key`] of the asset path in the record
+    /// (`--resume`): reused when hash and config match. Relative paths are taken
+    /// as given, so resume from the same working directory.
     pub prior: HashMap<String, Record>,
 }
 
@@ -97,6 +97,31 @@ pub fn run(
     });
 }
 
+/// The path as `--resume` compares it: `.` components dropped and `dir/..`
+/// folded, so `./a/b.urdf`, `a/./b.urdf` and `a/c/../b.urdf` are one asset.
+/// Lexical only (no symlinks followed), like the paths the records hold.
+pub fn resume_key(path: &Path) -> String {
+    use std::path::Component;
+    let mut parts: Vec<Component> = Vec::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir if matches!(parts.last(), Some(Component::Normal(_))) => {
+                parts.pop();
+            }
+            c => parts.push(c),
+        }
+    }
+    if parts.is_empty() {
+        return ".".into();
+    }
+    parts
+        .iter()
+        .collect::<PathBuf>()
+        .to_string_lossy()
+        .into_owned()
+}
+
 fn one(
     index: usize,
     item: &Item,
@@ -106,8 +131,8 @@ fn one(
     config: &str,
 ) -> Outcome {
     let h = hash::content_hash(&item.path, &options.check.load);
-    let key = item.path.to_string_lossy();
-    if let (Some(prev), Some(h)) = (options.prior.get(key.as_ref()), &h)
+    let key = resume_key(&item.path);
+    if let (Some(prev), Some(h)) = (options.prior.get(&key), &h)
         && prev.view.hash.as_deref() == Some(h.as_str())
         && prev.view.config.as_deref() == Some(config)
     {
@@ -128,5 +153,22 @@ fn one(
         record,
         rendered,
         resumed: false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::resume_key;
+    use std::path::Path;
+
+    #[test]
+    fn resume_keys_fold_dot_components_only() {
+        for p in ["a/b.urdf", "./a/b.urdf", "a/./b.urdf", "a/c/../b.urdf"] {
+            assert_eq!(resume_key(Path::new(p)), "a/b.urdf", "{p}");
+        }
+        // A leading `..` cannot be folded lexically, and absolute paths stay absolute.
+        assert_eq!(resume_key(Path::new("../x/y.urdf")), "../x/y.urdf");
+        assert_eq!(resume_key(Path::new("/d/./e/../f.urdf")), "/d/f.urdf");
+        assert_eq!(resume_key(Path::new("./")), ".");
     }
 }
