@@ -167,7 +167,9 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
     let t0 = Instant::now();
     let kin = asset.kinematics.as_ref()?;
     let (reference, clamped) = kin.reference();
-    let diagonal = asset_diagonal(asset, kin, &reference)?;
+    // Every joint's sweep starts from these: computed once, not per joint.
+    let reference_poses = kin.link_poses(&reference);
+    let diagonal = asset_diagonal(asset, &reference_poses)?;
     let tolerance = options.tolerance.unwrap_or(DEFAULT_TOLERANCE * diagonal);
     let mut world = World::build(asset, diagonal)?;
     let tol_w = (tolerance * world.scale) as f32;
@@ -198,6 +200,7 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
             world: &mut world,
             kin,
             reference: &reference,
+            reference_poses: &reference_poses,
             rest: &rest_contacts,
             rest_index: &rest_index,
             skipped: &skipped,
@@ -305,9 +308,8 @@ fn key(a: usize, b: usize) -> (usize, usize) {
     (a.min(b), a.max(b))
 }
 
-/// Diagonal of the asset's bounding box at the reference pose.
-fn asset_diagonal(asset: &Asset, kin: &Kinematics, reference: &[f64]) -> Option<f64> {
-    let poses = kin.link_poses(reference);
+/// Diagonal of the asset's bounding box with its links at `poses`.
+fn asset_diagonal(asset: &Asset, poses: &[Option<DAffine3>]) -> Option<f64> {
     let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
     for (link, pose) in poses.iter().enumerate() {
         let Some(pose) = pose else { continue };
@@ -435,6 +437,8 @@ struct JointContext<'a> {
     world: &'a mut World,
     kin: &'a Kinematics,
     reference: &'a [f64],
+    /// Link poses at `reference`.
+    reference_poses: &'a [Option<DAffine3>],
     rest: &'a [RestContact],
     rest_index: &'a HashMap<(usize, usize), usize>,
     /// Pairs left out of every sweep (`skip_adjacent`).
@@ -711,7 +715,7 @@ impl JointContext<'_> {
             q[ji] += 0.37;
             self.kin.link_poses(&q)
         };
-        let rest = self.kin.link_poses(self.reference);
+        let rest = self.reference_poses;
         let inner: Vec<usize> = moving
             .iter()
             .copied()
@@ -750,10 +754,10 @@ impl JointContext<'_> {
     /// World units a moving point travels per unit of `j` through `j` alone: its
     /// farthest vertex's distance from a revolute axis, one asset unit for a slide.
     fn lever(&self, j: &KinJoint, moving: &[usize]) -> f64 {
-        let chain = [self.chain_joint(j, 1.0)];
         if !j.kind.is_rotational() {
             return self.world.scale;
         }
+        let chain = [self.chain_joint(j, 1.0)];
         let mut arm: f64 = 1e-9;
         self.for_each_moving_vertex(moving, |_, p| {
             arm = arm.max(speed::point_speed(&chain, p, self.world.scale, 0.0));
@@ -821,7 +825,7 @@ impl JointContext<'_> {
         chains: &HashMap<usize, Vec<speed::ChainJoint>>,
         span: f64,
     ) -> HashMap<usize, Motion> {
-        let poses = self.kin.link_poses(self.reference);
+        let poses = self.reference_poses;
         let scale = self.world.scale;
         chains
             .iter()
@@ -850,8 +854,7 @@ impl JointContext<'_> {
     }
 
     fn chain_joint(&self, j: &KinJoint, gain: f64) -> speed::ChainJoint {
-        let poses = self.kin.link_poses(self.reference);
-        let frame = poses[j.parent].unwrap_or(DAffine3::IDENTITY) * j.origin;
+        let frame = self.reference_poses[j.parent].unwrap_or(DAffine3::IDENTITY) * j.origin;
         speed::ChainJoint {
             origin: frame.translation * self.world.scale,
             axis: frame
@@ -864,9 +867,8 @@ impl JointContext<'_> {
 
     /// Every vertex of the moving links at the reference pose, in world units.
     fn for_each_moving_vertex(&self, moving: &[usize], mut f: impl FnMut(usize, DVec3)) {
-        let poses = self.kin.link_poses(self.reference);
         for &m in moving {
-            let (Some(s), Some(p)) = (&self.world.shapes[m], poses[m]) else {
+            let (Some(s), Some(p)) = (&self.world.shapes[m], self.reference_poses[m]) else {
                 continue;
             };
             let p = DAffine3::from_mat3_translation(p.matrix3, p.translation * self.world.scale);
