@@ -37,11 +37,19 @@ impl BoxFrame {
         }
     }
 
+    /// Centre and half extents of the box bounding `inner` carried into this frame.
+    #[inline]
+    fn carry(&self, inner: &Aabb) -> (Vec3, Vec3) {
+        let centre = self.rotation * ((inner.mins + inner.maxs) * 0.5) + self.translation;
+        let half = self.abs_rotation * ((inner.maxs - inner.mins) * 0.5);
+        (centre, half)
+    }
+
     /// Whether `inner`, carried into this frame, overlaps `outer` grown by `slack`.
     #[inline]
     fn overlaps(&self, outer: &Aabb, inner: &Aabb, slack: f32) -> bool {
-        let centre = self.rotation * ((inner.mins + inner.maxs) * 0.5) + self.translation;
-        let half = self.abs_rotation * ((inner.maxs - inner.mins) * 0.5) + Vec3::splat(slack);
+        let (centre, half) = self.carry(inner);
+        let half = half + Vec3::splat(slack);
         (centre - half).cmple(outer.maxs).all() && outer.mins.cmple(centre + half).all()
     }
 
@@ -49,8 +57,7 @@ impl BoxFrame {
     /// of the distance between anything the two boxes hold.
     #[inline]
     pub(super) fn box_gap(&self, outer: &Aabb, inner: &Aabb) -> f32 {
-        let centre = self.rotation * ((inner.mins + inner.maxs) * 0.5) + self.translation;
-        let half = self.abs_rotation * ((inner.maxs - inner.mins) * 0.5);
+        let (centre, half) = self.carry(inner);
         let gap = (outer.mins - (centre + half)).max((centre - half) - outer.maxs);
         gap.max(Vec3::ZERO).length()
     }
@@ -63,9 +70,8 @@ impl BoxFrame {
     fn crosses_plane(&self, inner: &Aabb, mesh: &TriMesh, i: u32, slack: f32) -> bool {
         let t = mesh.triangle(i);
         let n = (t.b - t.a).cross(t.c - t.a);
-        let centre = self.rotation * ((inner.mins + inner.maxs) * 0.5) + self.translation;
-        let half = self.abs_rotation * ((inner.maxs - inner.mins) * 0.5) + Vec3::splat(slack);
-        n.dot(centre - t.a).abs() <= n.abs().dot(half)
+        let (centre, half) = self.carry(inner);
+        n.dot(centre - t.a).abs() <= n.abs().dot(half + Vec3::splat(slack))
     }
 }
 

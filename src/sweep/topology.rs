@@ -52,15 +52,8 @@ pub fn is_closed(triangles: &[[u32; 3]]) -> bool {
     edges.values().all(|&v| v == 20)
 }
 
-/// Moves every vertex inward by `depth` (outward for a negative depth) so that each
-/// adjacent face plane moves by about `depth`: the vertex goes along its
-/// angle-weighted pseudo-normal (independent of how faces are split into triangles), lengthened where faces meet at an angle (a box corner
-/// moves √3·depth along the diagonal), at most 3·depth.
-pub fn erode(vertices: &[Vec3], triangles: &[[u32; 3]], depth: f32) -> Vec<Vec3> {
-    erode_along(vertices, &erosion_directions(vertices, triangles), depth)
-}
-
-/// Moves every vertex `depth` along its erosion direction (from [`erosion_directions`]).
+/// Moves every vertex `depth` along its erosion direction (from [`erosion_directions`]):
+/// inward, or outward for a negative depth.
 pub fn erode_along(vertices: &[Vec3], directions: &[Vec3], depth: f32) -> Vec<Vec3> {
     vertices
         .iter()
@@ -69,10 +62,11 @@ pub fn erode_along(vertices: &[Vec3], directions: &[Vec3], depth: f32) -> Vec<Ve
         .collect()
 }
 
-/// Per vertex, the displacement per unit of erosion depth: the angle-weighted
-/// normal, lengthened so every face around the vertex moves by the full depth
-/// (up to 3x, at sharp corners). It does not depend on the depth, so callers
-/// trying several depths compute it once.
+/// Per vertex, the displacement per unit of erosion depth (inward for a positive
+/// depth): the angle-weighted pseudo-normal (independent of how faces are split
+/// into triangles), lengthened so every adjacent face plane moves by the full
+/// depth (a box corner moves √3·depth along the diagonal), at most 3·depth. It
+/// does not depend on the depth, so callers trying several depths compute it once.
 pub fn erosion_directions(vertices: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
     let mut sum = vec![Vec3::ZERO; vertices.len()];
     let face_normals: Vec<Vec3> = triangles
@@ -150,7 +144,11 @@ mod tests {
         let b = unit_box();
         assert!(is_closed(&b.triangles));
         assert!(!is_closed(&b.triangles[1..]));
-        let e = erode(&b.vertices, &b.triangles, 0.1);
+        let e = erode_along(
+            &b.vertices,
+            &erosion_directions(&b.vertices, &b.triangles),
+            0.1,
+        );
         for v in e {
             for c in v.to_array() {
                 assert!((c - 0.1).abs() < 1e-5 || (c - 0.9).abs() < 1e-5, "{v}");

@@ -73,7 +73,6 @@ pub struct World {
     poses64: Vec<Option<DAffine3>>,
     pub pose_queries: usize,
     pub pair_tests: usize,
-    pub clearance_queries: usize,
     /// Distance (world units) a vertex must be inside another mesh to count as contained.
     pub contain_margin: f32,
 }
@@ -137,7 +136,6 @@ impl World {
             poses64: vec![None; n],
             pose_queries: 0,
             pair_tests: 0,
-            clearance_queries: 0,
             contain_margin: 0.0,
         })
     }
@@ -391,7 +389,6 @@ impl World {
         travel: f64,
         motion: [Option<&super::clearance::Motion>; 2],
     ) -> bool {
-        self.clearance_queries += 1;
         self.posed_meshes((a, va), (b, vb))
             .is_none_or(|(ma, pa, mb, pb)| {
                 super::clearance::meshes_apart(ma, &pa, mb, &pb, travel, motion)
