@@ -91,16 +91,20 @@ pub fn render(
 /// depths: `├─` for a link with a later sibling, `└─` for the last one, and a
 /// `│` column under every ancestor that still has siblings to come.
 fn tree_guides(depths: &[usize]) -> Vec<String> {
-    let is_last = |i: usize| {
-        depths[i + 1..]
-            .iter()
-            .take_while(|&&d| d >= depths[i])
-            .all(|&d| d != depths[i])
-    };
+    // Walking backwards, a line is the last of its siblings unless a line at its
+    // depth came after it before anything shallower did.
+    let mut last = vec![false; depths.len()];
+    let mut seen: Vec<bool> = Vec::new();
+    for (i, &d) in depths.iter().enumerate().rev() {
+        seen.resize(d + 1, false);
+        last[i] = !seen[d];
+        seen[d] = true;
+    }
     let mut open: Vec<bool> = Vec::new();
-    (0..depths.len())
-        .map(|i| {
-            let d = depths[i];
+    depths
+        .iter()
+        .zip(last)
+        .map(|(&d, last)| {
             if d == 0 {
                 return String::new();
             }
@@ -108,7 +112,6 @@ fn tree_guides(depths: &[usize]) -> Vec<String> {
             let mut guide: String = (1..d)
                 .map(|k| if open[k] { "│  " } else { "   " })
                 .collect();
-            let last = is_last(i);
             guide.push_str(if last { "└─ " } else { "├─ " });
             open[d] = !last;
             guide
@@ -229,6 +232,11 @@ mod tests {
         assert_eq!(
             guides,
             ["", "├─ ", "│  ├─ ", "│  └─ ", "│     └─ ", "└─ "].map(String::from)
+        );
+        // Cousins are not siblings: a's only child and c's only child both close.
+        assert_eq!(
+            tree_guides(&[0, 1, 2, 1, 2]),
+            ["", "├─ ", "│  └─ ", "└─ ", "   └─ "].map(String::from)
         );
     }
 }
