@@ -455,8 +455,10 @@ enum PairTest {
     Plain(usize, usize),
     /// A rest pair: the eroded copy of `.0` against `.1`.
     Eroded(usize, usize),
-    /// A rest pair whose overlap cannot be measured: only `.1`'s triangles away
-    /// from the rest contact, tested exactly against the plain `.0`.
+    /// A rest pair whose overlap cannot be measured (reported as C008). Its probe
+    /// asks for `.1`'s triangles away from the rest contact, but that copy is only
+    /// built for measured pairs, so it never fires: the pair is not tested, and a
+    /// joint whose only partner it is reads free rather than not swept.
     AwayFromRest(usize, usize),
     /// A rest pair no erosion separates: some vertex deeper than at rest by more
     /// than the tolerance (depths in the rest contact `.2`), or the rest of `.1`
