@@ -1,6 +1,7 @@
 //! The command line: a thin layer over the library.
 
-use crate::checks::{self, Severity};
+use crate::diagnostic::Severity;
+use crate::rules;
 use crate::model::LoadOptions;
 use crate::model::package::PackageMap;
 use crate::pipeline::CheckOptions;
@@ -787,7 +788,7 @@ fn compare(args: CompareArgs) -> i32 {
 fn explain(code: Option<&str>) -> i32 {
     match code {
         None => {
-            for r in checks::all_rules() {
+            for r in rules::all_rules() {
                 println!(
                     "{}  {:<34} {:<8} {}",
                     r.code,
@@ -798,7 +799,7 @@ fn explain(code: Option<&str>) -> i32 {
             }
             EXIT_PASS
         }
-        Some(c) => match checks::find_rule(c) {
+        Some(c) => match rules::find_rule(c) {
             Some(r) => {
                 print!("{}", r.explain());
                 EXIT_PASS

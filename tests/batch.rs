@@ -323,7 +323,7 @@ fn sarif_validates_against_the_2_1_0_schema() {
     assert!(errors.is_empty(), "SARIF invalid: {errors:#?}");
     let run = &sarif["runs"][0];
     let rules = run["tool"]["driver"]["rules"].as_array().unwrap();
-    assert_eq!(rules.len(), articheck::checks::all_rules().len() + 1);
+    assert_eq!(rules.len(), articheck::rules::all_rules().len() + 1);
     let results = run["results"].as_array().unwrap();
     assert!(!results.is_empty());
     for r in results {

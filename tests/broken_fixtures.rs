@@ -3,6 +3,7 @@
 //! the sandbox; batches; exit codes.
 
 use articheck::checks::{self, Severity};
+use articheck::rules;
 use articheck::model::asset::GeometrySource;
 use articheck::model::{Asset, LoadOptions};
 use std::collections::BTreeSet;
@@ -78,7 +79,7 @@ fn every_fixture_yields_its_codes() {
                 }
                 // The fixture's own code comes at the severity its rule documents.
                 let own = f.name.split('_').next().unwrap();
-                if let Some(rule) = checks::find_rule(own)
+                if let Some(rule) = rules::find_rule(own)
                     && let Some(x) = d.iter().find(|x| x.code == rule.code)
                     && x.severity != rule.severity
                 {
@@ -129,15 +130,15 @@ fn every_registered_rule_has_a_fixture_producing_it() {
 #[test]
 fn registry_codes_are_unique_and_documented() {
     let mut seen = BTreeSet::new();
-    for r in checks::all_rules() {
+    for r in rules::all_rules() {
         assert!(seen.insert(r.code), "duplicate code {}", r.code);
         assert!(
             !r.summary.is_empty() && !r.why.is_empty() && !r.fix.is_empty(),
             "{}",
             r.code
         );
-        assert_eq!(checks::find_rule(r.code).unwrap().code, r.code);
-        assert_eq!(checks::find_rule(r.name).unwrap().code, r.code);
+        assert_eq!(rules::find_rule(r.code).unwrap().code, r.code);
+        assert_eq!(rules::find_rule(r.name).unwrap().code, r.code);
     }
 }
 

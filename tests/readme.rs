@@ -2,7 +2,7 @@
 //! sync here (`UPDATE_README=1 cargo test --test readme` rewrites it); `explain`
 //! prints every rule's doc.
 
-use articheck::checks;
+use articheck::rules;
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -11,7 +11,7 @@ const END: &str = "<!-- checks:end -->";
 
 fn table() -> String {
     let mut s = String::from("| code | name | severity | summary |\n|---|---|---|---|\n");
-    for r in checks::all_rules() {
+    for r in rules::all_rules() {
         let cell = |t: &str| code_tags(&t.replace('|', "\\|").replace('\n', " "));
         s.push_str(&format!(
             "| {} | `{}` | {} | {} |\n",
@@ -67,7 +67,7 @@ fn readme_check_list_matches_the_registry() {
 #[test]
 fn explain_prints_every_rules_doc() {
     let bin = env!("CARGO_BIN_EXE_articheck");
-    for r in checks::all_rules() {
+    for r in rules::all_rules() {
         for key in [
             r.code.to_string(),
             r.name.to_string(),
@@ -85,7 +85,7 @@ fn explain_prints_every_rules_doc() {
     let out = Command::new(bin).args(["explain"]).output().unwrap();
     assert_eq!(out.status.code(), Some(0));
     let list = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(list.lines().count(), checks::all_rules().len());
+    assert_eq!(list.lines().count(), rules::all_rules().len());
 }
 
 #[test]

@@ -105,7 +105,7 @@ pub fn asset(r: &Record) -> String {
     let fails = |d: &Diag| {
         d.severity == "error" || (d.severity == "warning" && v.status == "fail" && !has_errors)
     };
-    let mut rules: Vec<(String, String)> = crate::checks::all_rules()
+    let mut rules: Vec<(String, String)> = crate::rules::all_rules()
         .iter()
         .map(|r| (r.code.to_string(), r.name.to_string()))
         .collect();

@@ -12,7 +12,7 @@ use serde_json::{Value, json};
 pub const SCHEMA_URI: &str = "https://json.schemastore.org/sarif-2.1.0.json";
 
 fn rule_ids() -> Vec<&'static str> {
-    let mut v: Vec<&str> = crate::checks::all_rules().iter().map(|r| r.code).collect();
+    let mut v: Vec<&str> = crate::rules::all_rules().iter().map(|r| r.code).collect();
     v.push("E000");
     v
 }
@@ -26,7 +26,7 @@ fn level(severity: &str) -> &'static str {
 }
 
 fn rules() -> Vec<Value> {
-    let mut v: Vec<Value> = crate::checks::all_rules()
+    let mut v: Vec<Value> = crate::rules::all_rules()
         .iter()
         .map(|r| {
             json!({

@@ -1,15 +1,14 @@
-//! Diagnostics: one check per file, grouped by what they look at, each with a
-//! stable code. [`REGISTRY`] lists them all; `articheck explain CODE` prints a
-//! rule's documentation.
+//! Static checks: one check per file, grouped by what they look at, each with a
+//! stable code. [`REGISTRY`] lists them all; [`crate::rules`] adds the rules of
+//! the later stages for `articheck explain CODE`.
 
-pub mod diagnostic;
 pub mod inertial;
 pub mod joint;
 pub mod mesh;
 pub mod tree;
 pub mod urdf;
 
-pub use diagnostic::{Diagnostic, Rule, Severity, Sink};
+pub use crate::diagnostic::{Diagnostic, Rule, Severity, Sink};
 
 use crate::model::Asset;
 
@@ -74,22 +73,6 @@ registry!(
     inertial::mass_as_attribute,
 );
 
-/// Rules reported by later stages (the sweep), listed so `explain` knows them.
-pub fn all_rules() -> Vec<&'static Rule> {
-    REGISTRY
-        .iter()
-        .map(|c| c.rule)
-        .chain(crate::sweep::rules::ALL.iter().copied())
-        .collect()
-}
-
-/// A rule by code (`J004`) or name (`reference-outside-limits`), case-insensitive.
-pub fn find_rule(key: &str) -> Option<&'static Rule> {
-    all_rules()
-        .into_iter()
-        .find(|r| r.code.eq_ignore_ascii_case(key) || r.name.eq_ignore_ascii_case(key))
-}
-
 /// Runs every static check on `asset`, ordered by source position.
 pub fn run_all(asset: &Asset) -> Vec<Diagnostic> {
     let mut sink = Sink::new(asset);
@@ -108,7 +91,7 @@ pub fn run_all(asset: &Asset) -> Vec<Diagnostic> {
 
 /// What every check file needs.
 pub(crate) mod prelude {
-    pub use super::diagnostic::{Rule, Severity, Sink};
+    pub use crate::diagnostic::{Rule, Severity, Sink};
     pub use super::helpers::*;
     pub use crate::mesh::{MeshError, MeshErrorKind, TriMesh};
     pub use crate::model::asset::{GeometrySource, LinkGeometry};

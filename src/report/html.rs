@@ -7,7 +7,7 @@
 //! the whole `DIR` can be copied or zipped and opened offline.
 
 use super::{AssetReport, Status};
-use crate::checks::Severity;
+use crate::diagnostic::Severity;
 use crate::model::Asset;
 use crate::render::asset::{AssetView, joint_sheet};
 use crate::sweep::{Contact, JointSweep};

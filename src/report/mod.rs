@@ -4,7 +4,7 @@ pub mod html;
 pub mod json;
 pub mod text;
 
-use crate::checks::{Diagnostic, Severity};
+use crate::diagnostic::{Diagnostic, Severity};
 use crate::model::Asset;
 use crate::model::urdf::GeometryRole;
 use serde::Serialize;

@@ -1,7 +1,7 @@
 //! The human report: a link tree like check_urdf's, then rustc-style diagnostics.
 
 use super::{AssetReport, Status};
-use crate::checks::{Diagnostic, Severity};
+use crate::diagnostic::{Diagnostic, Severity};
 use std::fmt::Write;
 
 #[derive(Clone, Copy, Debug, Default)]

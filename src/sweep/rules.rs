@@ -1,7 +1,7 @@
 //! Rules reported by the sweep, and the diagnostics it produces.
 
 use super::{Status, SweepReport};
-use crate::checks::{Diagnostic, Rule, Severity};
+use crate::diagnostic::{Diagnostic, Rule, Severity};
 use crate::model::{Asset, Subject};
 
 pub static LIMIT_PAST_CONTACT: Rule = Rule {
