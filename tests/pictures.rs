@@ -2,6 +2,8 @@
 //! `render` and `export-gltf` commands, and the HTML report (opened in headless Chromium
 //! when it is installed).
 
+mod common;
+
 use articheck::export::asset::asset_gltf;
 use articheck::pipeline::{CheckOptions, check_file_keep};
 use articheck::render::asset::{AssetView, render_view};
@@ -564,9 +566,8 @@ fn pictures_for_the_record() {
             b.len(),
         )
     };
-    let fridge = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/assets/kitchen-models/12036_refrigerator/mobility.urdf");
-    if fridge.exists() {
+    if let Some(shared) = common::shared_assets() {
+        let fridge = shared.join("kitchen-models/12036_refrigerator/mobility.urdf");
         for (name, joints) in [
             (
                 "fridge_doors_open.png",
@@ -590,8 +591,6 @@ fn pictures_for_the_record() {
             assert_eq!((w, h), (640, 480));
             assert!(bytes > 5_000, "{name} looks blank ({bytes} bytes)");
         }
-    } else {
-        eprintln!("skipping the shared refrigerator pictures: ../shared/assets is absent");
     }
     let scen = tempfile::tempdir().unwrap();
     let urdf = articheck::scenario::generate("cabinet_door", scen.path(), 0)

@@ -407,3 +407,141 @@ fn mesh_decoders_survive_mutated_inputs() {
         }
     }
 }
+
+/// The input the byte mutator found on a fresh clone (a primitive whose POSITION
+/// names an accessor the file does not have): gltf-json's validator indexed by it
+/// and panicked. It must be an M003 naming the file and the reason, not E000.
+#[test]
+fn gltf_position_accessor_out_of_range_is_mesh_unreadable() {
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/gltf/position_accessor_out_of_range.gltf");
+    let bytes = std::fs::read(&fixture).unwrap();
+    let err = quiet_panics(|| load_bytes(&bytes, MeshFormat::Gltf, &fixture))
+        .expect("the glTF decoder must not panic")
+        .expect_err("the file is invalid");
+    let text = err.to_string();
+    assert!(text.contains("POSITION") && text.contains("accessor"), "{text}");
+
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::copy(&fixture, tmp.path().join("part.gltf")).unwrap();
+    let urdf = tmp.path().join("m.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="m"><link name="a"><visual><geometry><mesh filename="part.gltf"/></geometry></visual></link></robot>"#,
+    )
+    .unwrap();
+    let report = articheck::pipeline::check_file(&urdf, &Default::default());
+    let m003: Vec<_> = report
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == "M003")
+        .collect();
+    assert_eq!(m003.len(), 1, "{:#?}", report.diagnostics);
+    let message = &m003[0].message;
+    assert!(message.contains("part.gltf") && message.contains("POSITION"), "{message}");
+    assert!(
+        report
+            .diagnostics
+            .iter()
+            .all(|d| !d.message.contains("panic") && d.code != "E000"),
+        "{:#?}",
+        report.diagnostics
+    );
+}
+
+/// Structure-aware glTF mutations: byte flips rarely produce JSON that parses, so the
+/// validator's index handling (where gltf-json trusted an index) was never reached.
+/// These keep the JSON valid and change what the validator and the reader trust:
+/// indices, counts, offsets, lengths, missing or emptied arrays. Runs through
+/// `load_bytes` (so `Document::from_json` with validation); `ARTICHECK_MUTATIONS`
+/// raises the count (100,000 were run for issue 10).
+#[test]
+fn gltf_structure_mutations_never_panic() {
+    let seed: serde_json::Value = {
+        let (_, bytes) = tiny_meshes()
+            .into_iter()
+            .find(|(f, _)| *f == MeshFormat::Gltf)
+            .unwrap();
+        serde_json::from_slice(&bytes).unwrap()
+    };
+    let n: usize = std::env::var("ARTICHECK_MUTATIONS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(20_000);
+    let mut rng = Rng(0x5EED_0003);
+    for i in 0..n {
+        let mut doc = seed.clone();
+        for _ in 0..1 + rng.below(3) {
+            mutate_json(&mut rng, &mut doc);
+        }
+        let input = serde_json::to_vec(&doc).unwrap();
+        let r = quiet_panics(|| {
+            if let Ok(m) = load_bytes(&input, MeshFormat::Gltf, Path::new("/nonexistent/m.gltf")) {
+                let _ = m.mesh.aabb();
+            }
+        });
+        if r.is_err() {
+            panic!(
+                "glTF mutation #{i} panicked; saved to {}",
+                failure("gltf", &input).display()
+            );
+        }
+    }
+}
+
+/// One structural change at a random place in the tree.
+fn mutate_json(rng: &mut Rng, v: &mut serde_json::Value) {
+    use serde_json::Value;
+    fn count(v: &Value) -> usize {
+        1 + match v {
+            Value::Array(a) => a.iter().map(count).sum(),
+            Value::Object(o) => o.values().map(count).sum(),
+            _ => 0,
+        }
+    }
+    /// The k-th node in pre-order.
+    fn nth<'a>(v: &'a mut Value, k: &mut usize) -> Option<&'a mut Value> {
+        if *k == 0 {
+            return Some(v);
+        }
+        *k -= 1;
+        match v {
+            Value::Array(a) => a.iter_mut().find_map(|x| nth(x, k)),
+            Value::Object(o) => o.values_mut().find_map(|x| nth(x, k)),
+            _ => None,
+        }
+    }
+    let mut k = rng.below(count(v));
+    let target = nth(v, &mut k).expect("k is below the node count");
+    let numbers = [0i64, 1, 2, 3, 4, 5, 6, 7, 8, 9, 35, 36, 41, 42, -1, 65535, 5123, 5126, 1 << 31, (1 << 32) + 1];
+    match target {
+        Value::Number(_) => *target = numbers[rng.below(numbers.len())].into(),
+        Value::Array(a) => match rng.below(3) {
+            0 => a.clear(),
+            1 if !a.is_empty() => {
+                a.remove(rng.below(a.len()));
+            }
+            _ if !a.is_empty() => {
+                let x = a[rng.below(a.len())].clone();
+                a.push(x);
+            }
+            _ => a.push(Value::from(0)),
+        },
+        Value::Object(o) if !o.is_empty() => {
+            let keys: Vec<String> = o.keys().cloned().collect();
+            let k = &keys[rng.below(keys.len())];
+            match rng.below(3) {
+                0 => {
+                    o.remove(k);
+                }
+                1 => {
+                    o.insert(k.clone(), numbers[rng.below(numbers.len())].into());
+                }
+                _ => {
+                    o.insert(k.clone(), Value::Array(Vec::new()));
+                }
+            }
+        }
+        _ => *target = Value::from(numbers[rng.below(numbers.len())]),
+    }
+}

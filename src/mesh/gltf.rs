@@ -44,8 +44,8 @@ pub fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
             )),
         });
     }
-    let document = gltf::Document::from_json(json)
-        .map_err(|e| MeshError::malformed(path, None, format!("invalid glTF: {e}")))?;
+    check_position_accessors(&json, path)?;
+    let document = validate(json, path)?;
     let buffers = load_buffers(&document, blob, path)?;
     let mut reader = SceneReader {
         path,
@@ -60,6 +60,50 @@ pub fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
         mesh: reader.mesh,
         notes: reader.notes,
     })
+}
+
+/// gltf-json 1.4's validator indexes the accessors by a primitive's POSITION
+/// attribute before it checks that index, so an out-of-range one panics inside it.
+fn check_position_accessors(json: &gltf::json::Root, path: &Path) -> Result<(), MeshError> {
+    use gltf::json::validation::Checked;
+    let accessors = json.accessors.len();
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let position = primitive
+                .attributes
+                .get(&Checked::Valid(gltf::json::mesh::Semantic::Positions));
+            if let Some(index) = position.filter(|i| i.value() >= accessors) {
+                return Err(MeshError::malformed(
+                    path,
+                    None,
+                    format!(
+                        "invalid glTF: meshes[{m}].primitives[{p}] takes its POSITION from accessor {}, \
+                         but the file has {accessors} accessor(s)",
+                        index.value()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The validator is third-party code that trusts some indices (see
+/// [`check_position_accessors`]); should another such gap exist, its panic is
+/// contained here and reported as an unreadable mesh rather than a crashed check.
+fn validate(json: gltf::json::Root, path: &Path) -> Result<gltf::Document, MeshError> {
+    let validated = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        gltf::Document::from_json(json)
+    }));
+    match validated {
+        Ok(Ok(document)) => Ok(document),
+        Ok(Err(e)) => Err(MeshError::malformed(path, None, format!("invalid glTF: {e}"))),
+        Err(_) => Err(MeshError::malformed(
+            path,
+            None,
+            "invalid glTF: its cross-references are inconsistent (the glTF validator could not check them)",
+        )),
+    }
 }
 
 /// The gltf crate subtracts the header size from the declared length without

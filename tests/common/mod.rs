@@ -5,9 +5,18 @@ use std::path::PathBuf;
 ///
 /// Absent corpus: the caller should skip, after the clear message printed here,
 /// except on CI (`CI=true`), where a missing corpus means a broken setup and panics.
+/// `ARTICHECK_HIDE_SHARED=1` makes the corpus count as absent, even on CI: that is
+/// how CI also runs the suite as a fresh clone without `../shared` sees it.
 #[allow(dead_code)]
 pub fn shared_assets() -> Option<PathBuf> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/assets");
+    if std::env::var("ARTICHECK_HIDE_SHARED").is_ok_and(|v| v == "1") {
+        eprintln!(
+            "SKIP: ARTICHECK_HIDE_SHARED=1 hides {}; real-asset tests not run",
+            dir.display()
+        );
+        return None;
+    }
     if dir.is_dir() {
         return Some(dir);
     }
