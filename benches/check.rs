@@ -1,6 +1,7 @@
 //! Load + diagnose (no sweep) end to end: the largest shared asset (PR2, 82 links;
 //! skipped when `../shared/assets` is absent) and a generated asset of about one
-//! million triangles (four links, each a 250k-triangle binary STL grid).
+//! million triangles (four links, each a 250k-triangle binary STL grid); and the
+//! whole `check --no-sweep` of a 100,000-link chain and a 10,000-link star.
 use articheck::checks;
 use articheck::model::{Asset, LoadOptions};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -95,6 +96,20 @@ fn bench(c: &mut Criterion) {
     g.bench_function("generated_1m_triangles_load_diagnose", |b| {
         b.iter(|| black_box(load_and_diagnose(&big)))
     });
+    // Scene-scale trees (issue 10): the whole `check --no-sweep` stage, report included.
+    let options = articheck::pipeline::CheckOptions {
+        sweep: None,
+        ..Default::default()
+    };
+    for (kind, links) in [("chain", 100_000), ("star", 10_000)] {
+        let urdf = articheck::scenario::scale::write(kind, links, tmp.path()).unwrap();
+        g.bench_function(format!("{kind}_{links}_links_no_sweep"), |b| {
+            b.iter(|| {
+                let r = articheck::pipeline::check_file(&urdf, &options);
+                black_box(serde_json::to_vec(&r).unwrap().len())
+            })
+        });
+    }
     g.finish();
 }
 

@@ -1,11 +1,11 @@
 //! The command line: a thin layer over the library.
 
 use crate::diagnostic::Severity;
-use crate::rules;
 use crate::model::LoadOptions;
 use crate::model::package::PackageMap;
 use crate::pipeline::CheckOptions;
 use crate::report::{self, Gate};
+use crate::rules;
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -57,6 +57,9 @@ pub enum Command {
         /// List the scenario kinds.
         #[arg(long)]
         list: bool,
+        /// Links of the `chain` and `star` kinds.
+        #[arg(long, default_value_t = 1000)]
+        links: usize,
     },
     /// Combine the JSONL outputs of shards (`check --shard K/N --jsonl FILE`)
     /// into one report, deduplicated by asset path and ordered by path.
@@ -137,6 +140,13 @@ pub struct CheckArgs {
     /// The asset folder mesh paths must stay in (default: the folder above the URDF's).
     #[arg(long)]
     pub asset_root: Option<PathBuf>,
+    /// An asset with more links is refused (M012) before its meshes are read.
+    #[arg(long, value_name = "N", default_value_t = crate::model::Limits::default().max_links)]
+    pub max_links: usize,
+    /// Reading stops (M012) once an asset's meshes pass N triangles (over every
+    /// visual and collision reference).
+    #[arg(long, value_name = "N", default_value_t = crate::model::Limits::default().max_triangles)]
+    pub max_triangles: usize,
     /// Write the report to FILE instead of standard output.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -339,7 +349,8 @@ pub fn run(cli: Cli) -> i32 {
             out,
             seed,
             list,
-        } => gen_scenarios(kind.as_deref(), out, seed, list),
+            links,
+        } => gen_scenarios(kind.as_deref(), out, seed, list, links),
         Command::Merge(args) => merge(args),
         Command::Completions { shell } => {
             let mut cmd = <Cli as clap::CommandFactory>::command();
@@ -468,6 +479,10 @@ fn check(args: CheckArgs) -> i32 {
             packages: PackageMap::from_env(args.packages.clone()),
             sandbox: args.sandbox,
             asset_root: args.asset_root.clone(),
+            limits: crate::model::Limits {
+                max_links: args.max_links,
+                max_triangles: args.max_triangles,
+            },
         },
         gate: Gate {
             fail_at: if args.deny == Some(Deny::Warnings) {
@@ -812,7 +827,13 @@ fn explain(code: Option<&str>) -> i32 {
     }
 }
 
-fn gen_scenarios(kind: Option<&str>, out: Option<PathBuf>, seed: u64, list: bool) -> i32 {
+fn gen_scenarios(
+    kind: Option<&str>,
+    out: Option<PathBuf>,
+    seed: u64,
+    list: bool,
+    links: usize,
+) -> i32 {
     if list {
         for k in crate::scenario::KINDS {
             println!("{:<24} {}", k.name, k.summary);
@@ -825,7 +846,7 @@ fn gen_scenarios(kind: Option<&str>, out: Option<PathBuf>, seed: u64, list: bool
         );
         return EXIT_USAGE;
     };
-    match crate::scenario::generate(kind, &out, seed) {
+    match crate::scenario::generate_sized(kind, &out, seed, links) {
         Ok(written) => {
             for w in written {
                 println!("{}", w.display());

@@ -21,3 +21,4 @@ pub mod report;
 pub mod rules;
 pub mod scenario;
 pub mod sweep;
+pub mod work;

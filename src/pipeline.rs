@@ -40,6 +40,7 @@ pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Opt
     let sweep = options
         .sweep
         .as_ref()
+        .filter(|_| asset.over_limit.is_none())
         .and_then(|o| sweep::sweep_asset(&asset, o));
     if let Some(s) = &sweep {
         diagnostics.extend(sweep::rules::diagnostics(&asset, s));

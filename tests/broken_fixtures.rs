@@ -3,9 +3,9 @@
 //! the sandbox; batches; exit codes.
 
 use articheck::checks::{self, Severity};
-use articheck::rules;
 use articheck::model::asset::GeometrySource;
 use articheck::model::{Asset, LoadOptions};
+use articheck::rules;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -116,10 +116,13 @@ fn every_registered_rule_has_a_fixture_producing_it() {
             }
         }
     }
+    // Over the default limits means a 100,001-link or 20 M triangle file: M012 is
+    // produced with lowered limits in tests/scale.rs instead.
+    let needs_options = ["M012"];
     let missing: Vec<&str> = checks::REGISTRY
         .iter()
         .map(|c| c.rule.code)
-        .filter(|c| !produced.contains(c))
+        .filter(|c| !produced.contains(c) && !needs_options.contains(c))
         .collect();
     assert!(
         missing.is_empty(),

@@ -420,7 +420,10 @@ fn gltf_position_accessor_out_of_range_is_mesh_unreadable() {
         .expect("the glTF decoder must not panic")
         .expect_err("the file is invalid");
     let text = err.to_string();
-    assert!(text.contains("POSITION") && text.contains("accessor"), "{text}");
+    assert!(
+        text.contains("POSITION") && text.contains("accessor"),
+        "{text}"
+    );
 
     let tmp = tempfile::tempdir().unwrap();
     std::fs::copy(&fixture, tmp.path().join("part.gltf")).unwrap();
@@ -438,7 +441,10 @@ fn gltf_position_accessor_out_of_range_is_mesh_unreadable() {
         .collect();
     assert_eq!(m003.len(), 1, "{:#?}", report.diagnostics);
     let message = &m003[0].message;
-    assert!(message.contains("part.gltf") && message.contains("POSITION"), "{message}");
+    assert!(
+        message.contains("part.gltf") && message.contains("POSITION"),
+        "{message}"
+    );
     assert!(
         report
             .diagnostics
@@ -513,7 +519,28 @@ fn mutate_json(rng: &mut Rng, v: &mut serde_json::Value) {
     }
     let mut k = rng.below(count(v));
     let target = nth(v, &mut k).expect("k is below the node count");
-    let numbers = [0i64, 1, 2, 3, 4, 5, 6, 7, 8, 9, 35, 36, 41, 42, -1, 65535, 5123, 5126, 1 << 31, (1 << 32) + 1];
+    let numbers = [
+        0i64,
+        1,
+        2,
+        3,
+        4,
+        5,
+        6,
+        7,
+        8,
+        9,
+        35,
+        36,
+        41,
+        42,
+        -1,
+        65535,
+        5123,
+        5126,
+        1 << 31,
+        (1 << 32) + 1,
+    ];
     match target {
         Value::Number(_) => *target = numbers[rng.below(numbers.len())].into(),
         Value::Array(a) => match rng.below(3) {

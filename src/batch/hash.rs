@@ -8,7 +8,7 @@
 //! "missing", so the asset is re-checked once the file appears.
 
 use crate::model::LoadOptions;
-use crate::model::urdf::{self, Geometry};
+use crate::model::urdf;
 use crate::pipeline::CheckOptions;
 use std::path::Path;
 
@@ -24,19 +24,12 @@ pub fn content_hash(path: &Path, load: &LoadOptions) -> Option<String> {
     };
     part(b"urdf", &bytes);
     let text = String::from_utf8_lossy(&bytes);
-    let (robot, _) = urdf::parse(&text);
     let urdf_dir = path.parent().unwrap_or(Path::new(""));
-    if let Some(robot) = robot {
-        let elements = robot
-            .links
-            .iter()
-            .flat_map(|l| l.visuals.iter().chain(&l.collisions));
+    {
         let mut seen = std::collections::HashSet::new();
-        for el in elements {
-            let Some(Geometry::Mesh { filename, .. }) = &el.geometry else {
-                continue;
-            };
-            if !seen.insert(filename.clone()) {
+        for filename in mesh_filenames(&text) {
+            let filename = filename.as_str();
+            if !seen.insert(filename.to_string()) {
                 continue;
             }
             match load.packages.resolve(filename, urdf_dir) {
@@ -66,6 +59,37 @@ pub fn content_hash(path: &Path, load: &LoadOptions) -> Option<String> {
     Some(h.finalize().to_hex().to_string())
 }
 
+/// Every `<mesh filename>` of every link, visuals before collisions, as the loader
+/// sees them. Only the XML tree is built: the full URDF reader would double the
+/// parsing cost of every checked asset (a third of `check --no-sweep` on large trees).
+fn mesh_filenames(text: &str) -> Vec<String> {
+    let opts = roxmltree::ParsingOptions {
+        allow_dtd: false,
+        nodes_limit: urdf::NODES_LIMIT,
+        ..roxmltree::ParsingOptions::default()
+    };
+    let Ok(doc) = roxmltree::Document::parse_with_options(text, opts) else {
+        return Vec::new();
+    };
+    use urdf::children;
+    let mut out = Vec::new();
+    for link in children(doc.root_element(), "link") {
+        for role in ["visual", "collision"] {
+            for el in children(link, role) {
+                // The loader's reading: the first <geometry>, its first element.
+                let shape = children(el, "geometry")
+                    .next()
+                    .and_then(|g| g.children().find(|c| c.is_element()));
+                let filename = shape
+                    .filter(|s| s.tag_name().name() == "mesh")
+                    .and_then(|m| m.attribute("filename"));
+                out.extend(filename.map(str::to_string));
+            }
+        }
+    }
+    out
+}
+
 /// The settings that change a result (tool version, sweep, gate, sandbox).
 /// `--resume` re-checks an asset whose stored result was made under others.
 /// `--package` mappings are not part of it: they are covered by the mesh bytes.
@@ -78,11 +102,12 @@ pub fn config_fingerprint(options: &CheckOptions) -> String {
         ),
     };
     let text = format!(
-        "articheck {} | {sweep} | fail_at={} | sandbox={} | root={:?}",
+        "articheck {} | {sweep} | fail_at={} | sandbox={} | root={:?} | {:?}",
         env!("CARGO_PKG_VERSION"),
         options.gate.fail_at.name(),
         options.load.sandbox,
         options.load.asset_root,
+        options.load.limits,
     );
     blake3::hash(text.as_bytes()).to_hex()[..16].to_string()
 }

@@ -7,9 +7,10 @@
 use super::record::Record;
 use super::summary::Summary;
 use crate::report::AssetReport;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write as _;
 use std::io::Write;
+use std::path::PathBuf;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
@@ -58,10 +59,18 @@ impl Format {
                 }
                 match report {
                     Some(rep) => {
+                        // Each file read and split into lines once, however many
+                        // diagnostics point into it.
+                        let files: std::cell::RefCell<HashMap<PathBuf, Option<Vec<String>>>> =
+                            Default::default();
                         let line = |p: &std::path::Path, n: usize| {
-                            std::fs::read_to_string(p)
-                                .ok()
-                                .and_then(|t| t.lines().nth(n - 1).map(str::to_string))
+                            let mut files = files.borrow_mut();
+                            let lines = files.entry(p.to_path_buf()).or_insert_with(|| {
+                                std::fs::read_to_string(p)
+                                    .ok()
+                                    .map(|t| t.lines().map(str::to_string).collect())
+                            });
+                            lines.as_ref()?.get(n.checked_sub(1)?).cloned()
                         };
                         crate::report::text::render(rep, text.style, &line)
                     }
@@ -70,11 +79,8 @@ impl Format {
             }
             Format::Json => {
                 let pretty = serde_json::to_string_pretty(&r.json).expect("serialisable");
-                pretty
-                    .lines()
-                    .map(|l| format!("    {l}"))
-                    .collect::<Vec<_>>()
-                    .join("\n")
+                // Strings hold no raw newlines in JSON, so every '\n' starts a line.
+                format!("    {}", pretty.replace('\n', "\n    "))
             }
             Format::Junit => super::junit::asset(r),
             Format::Sarif => super::sarif::asset(r),

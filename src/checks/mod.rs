@@ -34,6 +34,7 @@ registry!(
     urdf::missing_required,
     urdf::non_finite_number,
     urdf::strict_parser_rejects,
+    urdf::strict_parser_skipped,
     tree::no_links,
     tree::duplicate_link,
     tree::duplicate_joint,
@@ -65,6 +66,7 @@ registry!(
     mesh::implausible_units,
     mesh::invalid_geometry_size,
     mesh::no_collision_geometry,
+    mesh::too_large,
     inertial::mass_missing,
     inertial::mass_non_positive,
     inertial::inertia_missing,
@@ -91,8 +93,8 @@ pub fn run_all(asset: &Asset) -> Vec<Diagnostic> {
 
 /// What every check file needs.
 pub(crate) mod prelude {
-    pub use crate::diagnostic::{Rule, Severity, Sink};
     pub use super::helpers::*;
+    pub use crate::diagnostic::{Rule, Severity, Sink};
     pub use crate::mesh::{MeshError, MeshErrorKind, TriMesh};
     pub use crate::model::asset::{GeometrySource, LinkGeometry};
     pub use crate::model::package;
@@ -113,11 +115,16 @@ pub(crate) mod helpers {
     pub fn duplicates<'a>(
         items: impl Iterator<Item = (&'a str, Span)>,
     ) -> Vec<(&'a str, Vec<Span>)> {
+        let mut slot: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
         let mut seen: Vec<(&str, Vec<Span>)> = Vec::new();
         for (name, span) in items {
-            match seen.iter_mut().find(|(n, _)| *n == name) {
-                Some((_, spans)) => spans.push(span),
-                None => seen.push((name, vec![span])),
+            crate::work::steps(1);
+            match slot.get(name) {
+                Some(&i) => seen[i].1.push(span),
+                None => {
+                    slot.insert(name, seen.len());
+                    seen.push((name, vec![span]));
+                }
             }
         }
         seen.into_iter().filter(|(_, s)| s.len() > 1).collect()

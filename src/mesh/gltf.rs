@@ -97,7 +97,11 @@ fn validate(json: gltf::json::Root, path: &Path) -> Result<gltf::Document, MeshE
     }));
     match validated {
         Ok(Ok(document)) => Ok(document),
-        Ok(Err(e)) => Err(MeshError::malformed(path, None, format!("invalid glTF: {e}"))),
+        Ok(Err(e)) => Err(MeshError::malformed(
+            path,
+            None,
+            format!("invalid glTF: {e}"),
+        )),
         Err(_) => Err(MeshError::malformed(
             path,
             None,

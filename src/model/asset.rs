@@ -18,6 +18,41 @@ pub struct LoadOptions {
     /// Mesh paths resolving outside this folder are reported; defaults to the parent
     /// of the URDF's folder, which admits the ROS `urdf/` + `meshes/` layout.
     pub asset_root: Option<PathBuf>,
+    pub limits: Limits,
+}
+
+/// What one asset may cost (`--max-links`, `--max-triangles`): an untrusted upload
+/// over them is refused (M012) before its meshes are read, or as soon as the
+/// triangles read pass the limit, so memory stays bounded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Limits {
+    pub max_links: usize,
+    /// Triangles over every `<visual>` and `<collision>` reference (a mesh used
+    /// twice counts twice: each reference holds its own posed copy).
+    pub max_triangles: usize,
+}
+
+impl Default for Limits {
+    /// Generous: PR2, the largest shared robot, has 82 links and 33,000 triangles;
+    /// 20 M triangles take about 1.6 GB (81 bytes a triangle, measured on a 10 M
+    /// triangle STL, whose 500 MB file is read whole besides).
+    fn default() -> Self {
+        Limits {
+            max_links: 100_000,
+            max_triangles: 20_000_000,
+        }
+    }
+}
+
+/// Which limit an asset went over.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct OverLimit {
+    /// `links` or `triangles`.
+    pub what: &'static str,
+    /// The count found; for triangles, the count when reading stopped.
+    pub count: usize,
+    pub max: usize,
+    pub flag: &'static str,
 }
 
 /// One `<visual>` or `<collision>` element's geometry, resolved and loaded.
@@ -58,7 +93,10 @@ pub struct Asset {
     pub robot: Option<Robot>,
     pub issues: Vec<ParseIssue>,
     pub kinematics: Option<Kinematics>,
+    /// In link order (then visual before collision, then document order).
     pub geometry: Vec<LinkGeometry>,
+    /// Set when the asset is over a [`Limits`]; its geometry is then left empty.
+    pub over_limit: Option<OverLimit>,
 }
 
 /// The URDF itself could not be read (missing, a directory, permission denied).
@@ -123,8 +161,22 @@ impl Asset {
             issues,
             kinematics,
             geometry: Vec::new(),
+            over_limit: None,
         };
-        asset.geometry = asset.load_geometry(&urdf_dir, options);
+        let links = asset.robot.as_ref().map_or(0, |r| r.links.len());
+        if links > options.limits.max_links {
+            asset.over_limit = Some(OverLimit {
+                what: "links",
+                count: links,
+                max: options.limits.max_links,
+                flag: "--max-links",
+            });
+            return asset;
+        }
+        match asset.load_geometry(&urdf_dir, options) {
+            Ok(geometry) => asset.geometry = geometry,
+            Err(over) => asset.over_limit = Some(over),
+        }
         asset
     }
 
@@ -132,10 +184,18 @@ impl Asset {
         self.source.span_location(span)
     }
 
-    fn load_geometry(&self, urdf_dir: &Path, options: &LoadOptions) -> Vec<LinkGeometry> {
+    /// Every element's geometry, or the limit it went over (then what was read is
+    /// dropped at once).
+    fn load_geometry(
+        &self,
+        urdf_dir: &Path,
+        options: &LoadOptions,
+    ) -> Result<Vec<LinkGeometry>, OverLimit> {
         let Some(robot) = &self.robot else {
-            return Vec::new();
+            return Ok(Vec::new());
         };
+        let max = options.limits.max_triangles;
+        let mut triangles = 0usize;
         let mut cache: HashMap<PathBuf, Result<Arc<LoadedMesh>, MeshError>> = HashMap::new();
         let mut out = Vec::new();
         for (li, link) in robot.links.iter().enumerate() {
@@ -148,12 +208,21 @@ impl Asset {
                     if let Some(g) =
                         self.element_geometry(li, role, ei, el, urdf_dir, options, &mut cache)
                     {
+                        triangles += g.mesh.as_ref().map_or(0, |m| m.triangle_count());
+                        if triangles > max {
+                            return Err(OverLimit {
+                                what: "triangles",
+                                count: triangles,
+                                max,
+                                flag: "--max-triangles",
+                            });
+                        }
                         out.push(g);
                     }
                 }
             }
         }
-        out
+        Ok(out)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -246,9 +315,14 @@ impl Asset {
         link: usize,
         role: GeometryRole,
     ) -> impl Iterator<Item = &LinkGeometry> {
-        self.geometry
+        // Sorted by link (see `geometry`), so a link's elements are found by bisection:
+        // a per-link scan of every element was quadratic on scene-scale trees.
+        let start = self.geometry.partition_point(|g| g.link < link);
+        let end = start + self.geometry[start..].partition_point(|g| g.link == link);
+        crate::work::steps(end - start + 1);
+        self.geometry[start..end]
             .iter()
-            .filter(move |g| g.link == link && g.role == role)
+            .filter(move |g| g.role == role)
     }
 
     /// The link's collision geometry, or its visual geometry when it has no

@@ -129,21 +129,56 @@ impl Kinematics {
                 Some((leader, m.multiplier, m.offset))
             })
             .collect();
-        for ji in 0..robot.joints.len() {
-            let mut resolved = direct[ji];
-            let mut seen = vec![ji];
-            // Compose chains: q_j = m1 * (m2 * q_l + o2) + o1.
-            while let Some((leader, m, o)) = resolved {
-                let Some((next, m2, o2)) = direct[leader] else {
-                    break;
-                };
-                if seen.contains(&leader) {
-                    resolved = None; // a loop: the follower stays where it is
-                    break;
+        // What each follower finally follows, composed along its chain
+        // (q_j = m1 * (m2 * q_l + o2) + o1). Each joint is resolved once, from its
+        // leader's resolution, so long mimic chains cost linear time; a chain that
+        // runs into a loop leaves every joint on it where it is.
+        #[derive(Clone, Copy)]
+        enum Final {
+            Pending,
+            Walking,
+            Follows(Option<(usize, f64, f64)>),
+        }
+        /// What the joint just below on the stack follows through its leader.
+        enum Leader {
+            Independent(usize),
+            Follows((usize, f64, f64)),
+            Broken,
+        }
+        let n = robot.joints.len();
+        let mut fin = vec![Final::Pending; n];
+        let mut stack = Vec::new();
+        for start in 0..n {
+            let mut cur = start;
+            let mut leader = loop {
+                match (fin[cur], direct[cur]) {
+                    (Final::Follows(Some(r)), _) => break Leader::Follows(r),
+                    (Final::Follows(None), _) | (Final::Walking, _) => break Leader::Broken,
+                    (Final::Pending, None) => break Leader::Independent(cur),
+                    (Final::Pending, Some((next, ..))) => {
+                        crate::work::steps(1);
+                        fin[cur] = Final::Walking;
+                        stack.push(cur);
+                        cur = next;
+                    }
                 }
-                seen.push(leader);
-                resolved = Some((next, m * m2, m * o2 + o));
+            };
+            while let Some(j) = stack.pop() {
+                let (_, m, o) = direct[j].expect("only followers are stacked");
+                let resolved = match leader {
+                    Leader::Broken => None, // on or behind a loop
+                    Leader::Independent(l) => Some((l, m, o)),
+                    Leader::Follows((root, m2, o2)) => Some((root, m * m2, m * o2 + o)),
+                };
+                fin[j] = Final::Follows(resolved);
+                leader = resolved.map_or(Leader::Broken, Leader::Follows);
             }
+        }
+        for (ji, f) in fin.into_iter().enumerate() {
+            let resolved = match f {
+                Final::Follows(r) => r,
+                _ => None,
+            };
             if let Some(Some(j)) = self.joints.get_mut(ji) {
                 j.mimic = resolved.filter(|&(l, ..)| l != ji);
             }

@@ -7,7 +7,7 @@ pub mod source;
 pub mod subject;
 pub mod urdf;
 
-pub use asset::{Asset, LinkGeometry, LoadError, LoadOptions};
+pub use asset::{Asset, Limits, LinkGeometry, LoadError, LoadOptions, OverLimit};
 pub use kinematics::Kinematics;
 pub use source::{Location, Span};
 pub use subject::Subject;

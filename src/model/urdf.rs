@@ -248,6 +248,10 @@ pub enum IssueKind {
 /// comes close, and it keeps recursion in every consumer bounded.
 const MAX_DEPTH: usize = 256;
 
+/// XML nodes read at most (elements, attributes' text, whitespace): about 26 per
+/// link of a plain URDF, so some 190,000 links.
+pub const NODES_LIMIT: u32 = 5_000_000;
+
 pub fn parse(text: &str) -> (Option<Robot>, Vec<ParseIssue>) {
     let mut issues = Vec::new();
     if let Some(reason) = depth_exceeded(text) {
@@ -260,7 +264,7 @@ pub fn parse(text: &str) -> (Option<Robot>, Vec<ParseIssue>) {
     }
     let opts = roxmltree::ParsingOptions {
         allow_dtd: false,
-        nodes_limit: 5_000_000,
+        nodes_limit: NODES_LIMIT,
         ..roxmltree::ParsingOptions::default()
     };
     let doc = match roxmltree::Document::parse_with_options(text, opts) {
@@ -355,7 +359,7 @@ fn span(node: &roxmltree::Node) -> Span {
     }
 }
 
-fn children<'a, 'i>(
+pub(crate) fn children<'a, 'i>(
     node: roxmltree::Node<'a, 'i>,
     name: &'static str,
 ) -> impl Iterator<Item = roxmltree::Node<'a, 'i>> {

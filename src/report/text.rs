@@ -59,7 +59,8 @@ pub fn render(
             tris
         );
         let depths: Vec<usize> = report.tree.iter().map(|l| l.depth).collect();
-        for (line, guide) in report.tree.iter().zip(tree_guides(&depths)) {
+        let shown = report.tree.len().min(TREE_LINES);
+        for (line, guide) in report.tree[..shown].iter().zip(tree_guides(&depths, shown)) {
             match &line.joint {
                 None => {
                     let _ = writeln!(out, "    {guide}{}", line.link);
@@ -68,6 +69,13 @@ pub fn render(
                     let _ = writeln!(out, "    {guide}{} [{j}: {kind}]", line.link);
                 }
             }
+        }
+        if report.tree.len() > shown {
+            let _ = writeln!(
+                out,
+                "    … {} more links (`--format json` lists every link)",
+                report.tree.len() - shown
+            );
         }
     }
     if let Some(sweep) = &report.sweep {
@@ -87,10 +95,17 @@ pub fn render(
     out
 }
 
-/// The branch drawing before each line of a tree listed depth-first with its
-/// depths: `├─` for a link with a later sibling, `└─` for the last one, and a
-/// `│` column under every ancestor that still has siblings to come.
-fn tree_guides(depths: &[usize]) -> Vec<String> {
+/// Lines of the link tree printed; scene-scale trees are summarised after them.
+const TREE_LINES: usize = 200;
+
+/// Guide columns drawn; deeper lines show their depth instead of more columns, so
+/// a 100,000-link chain does not print gigabytes of indentation.
+const TREE_COLUMNS: usize = 24;
+
+/// The branch drawing before each of the first `shown` lines of a tree listed
+/// depth-first with its depths: `├─` for a link with a later sibling, `└─` for the
+/// last one, and a `│` column under every ancestor that still has siblings to come.
+fn tree_guides(depths: &[usize], shown: usize) -> Vec<String> {
     // Walking backwards, a line is the last of its siblings unless a line at its
     // depth came after it before anything shallower did.
     let mut last = vec![false; depths.len()];
@@ -101,7 +116,7 @@ fn tree_guides(depths: &[usize]) -> Vec<String> {
         seen[d] = true;
     }
     let mut open: Vec<bool> = Vec::new();
-    depths
+    depths[..shown]
         .iter()
         .zip(last)
         .map(|(&d, last)| {
@@ -109,9 +124,13 @@ fn tree_guides(depths: &[usize]) -> Vec<String> {
                 return String::new();
             }
             open.resize(d + 1, false);
-            let mut guide: String = (1..d)
+            crate::work::steps(d.min(TREE_COLUMNS));
+            let mut guide: String = (1..d.min(TREE_COLUMNS))
                 .map(|k| if open[k] { "│  " } else { "   " })
                 .collect();
+            if d > TREE_COLUMNS {
+                let _ = write!(guide, "┄{d}┄ ");
+            }
             guide.push_str(if last { "└─ " } else { "├─ " });
             open[d] = !last;
             guide
@@ -228,15 +247,24 @@ mod tests {
     #[test]
     fn siblings_branch_and_the_last_one_closes() {
         // base ─ a ─ {b, c ─ d}, then e under base.
-        let guides = tree_guides(&[0, 1, 2, 2, 3, 1]);
+        let guides = tree_guides(&[0, 1, 2, 2, 3, 1], 6);
         assert_eq!(
             guides,
             ["", "├─ ", "│  ├─ ", "│  └─ ", "│     └─ ", "└─ "].map(String::from)
         );
         // Cousins are not siblings: a's only child and c's only child both close.
         assert_eq!(
-            tree_guides(&[0, 1, 2, 1, 2]),
+            tree_guides(&[0, 1, 2, 1, 2], 5),
             ["", "├─ ", "│  └─ ", "└─ ", "   └─ "].map(String::from)
         );
+    }
+
+    #[test]
+    fn deep_chains_show_their_depth_not_their_indentation() {
+        let depths: Vec<usize> = (0..100_000).collect();
+        let guides = tree_guides(&depths, 30);
+        assert_eq!(guides.len(), 30);
+        assert_eq!(guides[24], format!("{}└─ ", "   ".repeat(23)));
+        assert_eq!(guides[29], format!("{}┄29┄ └─ ", "   ".repeat(23)));
     }
 }

@@ -42,6 +42,19 @@ enum Body {
     Bytes(Vec<u8>),
 }
 
+/// `links` geometry-less links on fixed joints: the smallest text with that many.
+fn bare_chain(links: usize) -> String {
+    let mut s = String::from("<robot name=\"bare\">\n<link name=\"l0\"/>\n");
+    for i in 1..links {
+        s.push_str(&format!(
+            "<link name=\"l{i}\"/><joint name=\"j{i}\" type=\"fixed\"><parent link=\"l{}\"/><child link=\"l{i}\"/></joint>\n",
+            i - 1
+        ));
+    }
+    s.push_str("</robot>\n");
+    s
+}
+
 struct Fixture {
     code: &'static str,
     name: &'static str,
@@ -109,6 +122,13 @@ fn fixtures() -> Vec<Fixture> {
             body: Body::Bytes(bomb.as_bytes().to_vec()),
             files: vec![],
             codes: vec!["U001"],
+        },
+        Fixture {
+            code: "U009",
+            name: "strict_parser_skipped",
+            body: Body::Bytes(bare_chain(2_600).into_bytes()),
+            files: vec![],
+            codes: vec!["U009"],
         },
         Fixture {
             code: "U002",

@@ -5,6 +5,7 @@ pub mod builder;
 pub mod cabinet;
 pub mod contact;
 pub mod mechanisms;
+pub mod scale;
 
 use std::path::{Path, PathBuf};
 
@@ -30,10 +31,28 @@ pub static KINDS: &[Kind] = &[
         name: "all",
         summary: "every kind above, at the default scale",
     },
+    Kind {
+        name: "chain",
+        summary: "one chain of --links N box links (scale test: every stage near-linear in links)",
+    },
+    Kind {
+        name: "star",
+        summary: "one base link with --links N - 1 children (scale test, wide)",
+    },
 ];
 
 /// Writes scenario `kind` under `out`; returns the URDFs written.
 pub fn generate(kind: &str, out: &Path, seed: u64) -> Result<Vec<PathBuf>, String> {
+    generate_sized(kind, out, seed, 1000)
+}
+
+/// [`generate`], with the number of links of the `chain` and `star` kinds.
+pub fn generate_sized(
+    kind: &str,
+    out: &Path,
+    seed: u64,
+    scale_links: usize,
+) -> Result<Vec<PathBuf>, String> {
     let io = |e: std::io::Error| format!("cannot write under {}: {e}", out.display());
     let one = |(spec, truth): (builder::AssetSpec, serde_json::Value),
                dir: &str|
@@ -59,6 +78,7 @@ pub fn generate(kind: &str, out: &Path, seed: u64) -> Result<Vec<PathBuf>, Strin
             Ok(v)
         }
         "broken" => broken::write_all(&out.join("broken")).map_err(io),
+        "chain" | "star" => scale::write(kind, scale_links, out).map(|p| vec![p]),
         "defaults" | "all" => {
             let mut v = Vec::new();
             let kinds: &[&str] = if kind == "all" {
@@ -67,7 +87,7 @@ pub fn generate(kind: &str, out: &Path, seed: u64) -> Result<Vec<PathBuf>, Strin
                 &["cabinet_door", "cabinet_drawer", "sweep"]
             };
             for k in kinds {
-                v.extend(generate(k, out, seed)?);
+                v.extend(generate_sized(k, out, seed, scale_links)?);
             }
             Ok(v)
         }

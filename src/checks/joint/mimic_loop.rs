@@ -1,4 +1,5 @@
 use crate::checks::prelude::*;
+use std::collections::{HashMap, HashSet};
 
 pub static RULE: Rule = Rule {
     code: "J009",
@@ -12,47 +13,55 @@ pub static RULE: Rule = Rule {
 
 pub fn run(asset: &Asset, out: &mut Sink) {
     let Some(robot) = &asset.robot else { return };
-    let leader = |name: &str| {
-        robot
-            .joints
-            .iter()
-            .find(|j| j.name == name)
-            .and_then(|j| j.mimic.as_ref())
-            .map(|m| m.joint.as_str())
-    };
-    let mut reported: Vec<Vec<String>> = Vec::new();
+    // Each joint follows at most one leader (the first joint of that name decides),
+    // so a walk ends at a joint that mimics nothing, at one an earlier walk settled,
+    // or on a loop it is the first to reach: each joint is visited once.
+    let mut leader: HashMap<&str, &str> = HashMap::new();
+    for j in &robot.joints {
+        if let Some(m) = &j.mimic {
+            leader.entry(j.name.as_str()).or_insert(m.joint.as_str());
+        }
+    }
+    // Names of joints that exist but mimic nothing end a walk too.
+    for j in &robot.joints {
+        leader.entry(j.name.as_str()).or_insert("");
+    }
+    let mut settled: HashSet<&str> = HashSet::new();
     for j in robot
         .joints
         .iter()
         .filter(|j| j.mimic.as_ref().is_some_and(|m| m.joint != j.name))
     {
         let mut chain = vec![j.name.as_str()];
+        let mut on_chain: HashMap<&str, usize> = HashMap::from([(j.name.as_str(), 0)]);
         let mut cur = j.name.as_str();
-        while let Some(next) = leader(cur) {
-            if let Some(pos) = chain.iter().position(|&c| c == next) {
-                let mut key: Vec<String> = chain[pos..].iter().map(|s| s.to_string()).collect();
-                key.sort();
-                if !reported.contains(&key) {
-                    let text = chain[pos..]
-                        .iter()
-                        .map(|c| format!("`{c}`"))
-                        .collect::<Vec<_>>()
-                        .join(" -> ");
-                    out.emit(
-                        &RULE,
-                        Subject::Joint(j.name.clone()),
-                        j.mimic.as_ref().map(|m| m.span),
-                        format!("mimic joints form a loop: {text} -> `{next}`"),
-                        Some(
-                            "the joints on the loop are held at their reference value".to_string(),
-                        ),
-                    );
-                    reported.push(key);
-                }
+        while !settled.contains(cur) {
+            crate::work::steps(1);
+            let Some(&next) = leader.get(cur).filter(|n| !n.is_empty()) else {
+                break;
+            };
+            if !leader.contains_key(next) {
+                break; // an unknown joint: J008's finding
+            }
+            if let Some(&pos) = on_chain.get(next) {
+                let text = chain[pos..]
+                    .iter()
+                    .map(|c| format!("`{c}`"))
+                    .collect::<Vec<_>>()
+                    .join(" -> ");
+                out.emit(
+                    &RULE,
+                    Subject::Joint(j.name.clone()),
+                    j.mimic.as_ref().map(|m| m.span),
+                    format!("mimic joints form a loop: {text} -> `{next}`"),
+                    Some("the joints on the loop are held at their reference value".to_string()),
+                );
                 break;
             }
+            on_chain.insert(next, chain.len());
             chain.push(next);
             cur = next;
         }
+        settled.extend(chain);
     }
 }

@@ -10,3 +10,4 @@ pub mod mesh_unsupported;
 pub mod no_collision_geometry;
 pub mod non_finite_vertices;
 pub mod path_escapes_asset;
+pub mod too_large;

@@ -6,4 +6,5 @@ pub mod non_finite_number;
 pub mod not_a_robot;
 pub mod not_text;
 pub mod strict_parser_rejects;
+pub mod strict_parser_skipped;
 pub mod xml_syntax;

@@ -10,9 +10,17 @@ pub static RULE: Rule = Rule {
     fix: "Fix the warnings articheck reports for the same elements (J005, I005, ...); the file then also loads in strict readers.",
 };
 
+/// urdf-rs (through serde-xml-rs) reads about 7,000 links and joints a second here:
+/// 5.7 of the static checks' 6.0 s on a 20,000-link chain. Past this many it is not
+/// run (U009 says so), which keeps the static checks near-linear and fast.
+pub const MAX_ELEMENTS: usize = 5_000;
+
 pub fn run(asset: &Asset, out: &mut Sink) {
-    if asset.robot.is_none() {
+    let Some(robot) = &asset.robot else {
         return; // the XML/text checks already explain why nothing can read it
+    };
+    if robot.links.len() + robot.joints.len() > MAX_ELEMENTS {
+        return; // strict_parser_skipped reports it
     }
     let text = asset.source.text.clone();
     let verdict = std::panic::catch_unwind(move || {
