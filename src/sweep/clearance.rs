@@ -98,6 +98,31 @@ pub fn meshes_apart(
     true
 }
 
+/// Whether `a` posed at `pa` and `b` at `pb` come within `d` of each other
+/// (touching or crossing included): the rest-pair test, where parts a hair
+/// apart (the shared refrigerator's door, 10 µm above its body) count as
+/// touching, as fcl's own contact test reports them.
+pub fn meshes_within(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3, d: f64) -> bool {
+    let ab = pa.inverse() * *pb;
+    let (b_in_a, a_in_b) = (BoxFrame::new(&ab), BoxFrame::new(&ab.inverse()));
+    let slack = 1e-3
+        + 1e-6 * (a.local_aabb().half_extents().length() + b.local_aabb().half_extents().length());
+    let mut leaves = LeafTriangles::new(a, b, ab);
+    let near = a.bvh().leaf_pairs(b.bvh(), |na, nb| {
+        let (ba, bb) = (na.aabb(), nb.aabb());
+        let gap = b_in_a.box_gap(&ba, &bb).max(a_in_b.box_gap(&bb, &ba)) - slack;
+        (gap as f64) <= d
+    });
+    for (ia, ib) in near {
+        let ((ta, la, ha), (tb, lb, hb)) = leaves.get(ia, ib);
+        let box_gap = (la - hb).max(lb - ha).max(DVec3::ZERO).length();
+        if box_gap <= d && triangle_distance(&ta, &tb) <= d {
+            return true;
+        }
+    }
+    false
+}
+
 /// Distance between two closed triangles: 0 if they meet, else the least of the
 /// six vertex–triangle and nine edge–edge distances (where disjoint triangles
 /// attain their minimum).
@@ -223,6 +248,25 @@ mod tests {
         // Crossing triangles.
         let cross = t([0.5, 0.5, -1.0], [0.5, 0.5, 1.0], [1.0, 0.2, 1.0]);
         assert_eq!(triangle_distance(&base, &cross), 0.0);
+    }
+
+    #[test]
+    fn within_is_distance_at_most_d_touching_included() {
+        use crate::mesh::primitive::cuboid;
+        let m = cuboid(glam::Vec3::splat(1.0));
+        let a = TriMesh::new(m.vertices.clone(), m.triangles.clone()).unwrap();
+        let b = TriMesh::new(m.vertices, m.triangles).unwrap();
+        let pa = DAffine3::IDENTITY;
+        for gap in [0.0, 1e-6, 0.01, 0.3] {
+            let pb = DAffine3::from_translation(DVec3::new(1.0 + gap, 0.3, 0.0));
+            assert!(
+                meshes_within(&a, &pa, &b, &pb, gap * 1.001 + 1e-12),
+                "gap {gap}"
+            );
+            if gap > 0.0 {
+                assert!(!meshes_within(&a, &pa, &b, &pb, gap * 0.999), "gap {gap}");
+            }
+        }
     }
 
     #[test]

@@ -383,7 +383,11 @@ fn find_rest_contacts(
             }
             let overlapping = candidates.contains(&((a, Variant::Plain), (b, Variant::Plain)));
             let contained = overlapping && world.contains(a, b);
-            if !touching.contains(&key(a, b)) && !contained {
+            // Closer than the tolerance is touching, distance 0 included: the
+            // exact test alone classes a door 10 µm above its body as separated,
+            // and then reports its first µrad of travel as a collision.
+            let near = touching.contains(&key(a, b)) || world.within(a, b, tol_w as f64);
+            if !near && !contained {
                 continue;
             }
             // Erode the deeper link: usually the moving part resting against its body.

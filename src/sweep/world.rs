@@ -377,6 +377,17 @@ impl World {
             .is_some_and(|(ma, pa, mb, pb)| super::exact::meshes_intersect(ma, &pa, mb, &pb))
     }
 
+    /// Whether the plain meshes of `a` and `b` come within `d` (world units) of
+    /// each other at the last poses.
+    pub fn within(&mut self, a: usize, b: usize, d: f64) -> bool {
+        self.pair_tests += 1;
+        if self.aabb_gap(a, b) > d {
+            return false;
+        }
+        self.posed_meshes((a, Variant::Plain), (b, Variant::Plain))
+            .is_some_and(|(ma, pa, mb, pb)| super::clearance::meshes_within(ma, &pa, mb, &pb, d))
+    }
+
     /// Whether two copies certainly stay apart while the swept joint travels
     /// `travel` either way from the last poses, each moving as its `Motion` says.
     /// A copy that does not exist is never hit.
