@@ -120,6 +120,16 @@ pub struct CheckArgs {
     /// contacts briefer than this can be stepped over [default: 2 × tolerance].
     #[arg(long, value_name = "LEN")]
     pub step: Option<f64>,
+    /// Contacts shallower than this up to the limit are grazes (warning C009),
+    /// deeper ones pass through (C001); 0 counts every contact
+    /// [default: 0.01 × the moving part's bounding-box diagonal].
+    #[arg(long, value_name = "LEN")]
+    pub graze: Option<f64>,
+    /// Experimental: measure contact depth (open-shell rest pairs by how far
+    /// points cross each other's sheets instead of C008; a depth profile,
+    /// graze / passes-through class and C009 for grazes).
+    #[arg(long)]
+    pub depth: bool,
     /// Do not test adjacent links against each other (joined by a joint, links
     /// without geometry bridged), as MoveIt, PyBullet and Genesis do by default:
     /// robot descriptions let neighbouring hulls overlap around the joint.
@@ -216,6 +226,16 @@ pub struct CalibrateArgs {
     /// Largest surface displacement between two sweep samples (asset units).
     #[arg(long, value_name = "LEN")]
     pub step: Option<f64>,
+    /// Stop limits at the first contact deeper than this; grazes keep their
+    /// limits; 0 stops at every contact [default: 0.01 × the moving part's
+    /// bounding-box diagonal].
+    #[arg(long, value_name = "LEN")]
+    pub graze: Option<f64>,
+    /// Experimental: measure contact depth (open-shell rest pairs by how far
+    /// points cross each other's sheets instead of C008; a depth profile,
+    /// graze / passes-through class and C009 for grazes).
+    #[arg(long)]
+    pub depth: bool,
     /// Do not test adjacent links against each other (see `check --help`).
     #[arg(long)]
     pub skip_adjacent: bool,
@@ -460,7 +480,9 @@ fn check(args: CheckArgs) -> i32 {
             return EXIT_USAGE;
         }
     };
-    if !lengths_are_positive(&[("--tolerance", args.tolerance), ("--step", args.step)]) {
+    if !lengths_are_positive(&[("--tolerance", args.tolerance), ("--step", args.step)])
+        || !graze_is_valid(args.graze)
+    {
         return EXIT_USAGE;
     }
     let check_options = CheckOptions {
@@ -480,6 +502,8 @@ fn check(args: CheckArgs) -> i32 {
             tolerance: args.tolerance,
             step: args.step,
             skip_adjacent: args.skip_adjacent,
+            graze: args.graze,
+            depth: args.depth,
             ..Default::default()
         }),
     };
@@ -645,7 +669,9 @@ fn calibrate(args: CalibrateArgs) -> i32 {
         );
         return EXIT_USAGE;
     }
-    if !lengths_are_positive(&[("--tolerance", args.tolerance), ("--step", args.step)]) {
+    if !lengths_are_positive(&[("--tolerance", args.tolerance), ("--step", args.step)])
+        || !graze_is_valid(args.graze)
+    {
         return EXIT_USAGE;
     }
     let text = match std::fs::read_to_string(&args.urdf) {
@@ -664,6 +690,8 @@ fn calibrate(args: CalibrateArgs) -> i32 {
         tolerance: args.tolerance,
         step: args.step,
         skip_adjacent: args.skip_adjacent,
+        graze: args.graze,
+        depth: args.depth,
         ..Default::default()
     };
     let Some(report) = crate::sweep::sweep_asset(&asset, &options) else {
@@ -920,6 +948,17 @@ fn export_gltf(args: ExportGltfArgs) -> i32 {
 }
 
 /// Says which length flag is not a positive finite number, if any.
+/// `--graze` may be 0 (every contact counts), never negative or not finite.
+fn graze_is_valid(graze: Option<f64>) -> bool {
+    match graze {
+        Some(g) if !(g >= 0.0 && g.is_finite()) => {
+            eprintln!("articheck: --graze must be a length >= 0 in asset units, got {g}");
+            false
+        }
+        _ => true,
+    }
+}
+
 fn lengths_are_positive(flags: &[(&str, Option<f64>)]) -> bool {
     for (flag, value) in flags {
         if let Some(v) = value.filter(|v| !(*v > 0.0 && v.is_finite())) {

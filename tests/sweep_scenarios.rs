@@ -15,15 +15,22 @@ fn status_name(s: articheck::sweep::Status) -> String {
         .to_string()
 }
 
-/// `step_fraction`: the sampling step as a fraction of the tolerance (`None`: the default).
-fn check_scenario(urdf: &Path, step_fraction: Option<f64>) -> Vec<String> {
+/// `step_fraction`: the sampling step as a fraction of the tolerance (`None`: the default);
+/// `tolerance_fraction`: the tolerance as a fraction of the diagonal (`None`: the default).
+fn check_scenario(
+    urdf: &Path,
+    step_fraction: Option<f64>,
+    tolerance_fraction: Option<f64>,
+) -> Vec<String> {
     let truth: Value = serde_json::from_str(
         &std::fs::read_to_string(urdf.parent().unwrap().join("truth.json")).unwrap(),
     )
     .unwrap();
-    let tolerance = articheck::sweep::DEFAULT_TOLERANCE * truth["diagonal"].as_f64().unwrap();
+    let tolerance = tolerance_fraction.unwrap_or(articheck::sweep::DEFAULT_TOLERANCE)
+        * truth["diagonal"].as_f64().unwrap();
     let options = CheckOptions {
         sweep: Some(SweepOptions {
+            tolerance: tolerance_fraction.map(|_| tolerance),
             step: step_fraction.map(|f| f * tolerance),
             ..SweepOptions::default()
         }),
@@ -118,13 +125,13 @@ fn check_scenario(urdf: &Path, step_fraction: Option<f64>) -> Vec<String> {
     problems
 }
 
-fn all_scenarios_match(step_fraction: Option<f64>) {
+fn all_scenarios_match(step_fraction: Option<f64>, tolerance_fraction: Option<f64>) {
     let dir = tempfile::tempdir().unwrap();
     let urdfs = articheck::scenario::generate("defaults", dir.path(), 0).unwrap();
     assert!(urdfs.len() >= 15, "{urdfs:?}");
     let problems: Vec<String> = urdfs
         .iter()
-        .flat_map(|u| check_scenario(u, step_fraction))
+        .flat_map(|u| check_scenario(u, step_fraction, tolerance_fraction))
         .collect();
     assert!(
         problems.is_empty(),
@@ -136,12 +143,20 @@ fn all_scenarios_match(step_fraction: Option<f64>) {
 
 #[test]
 fn every_analytic_scenario_matches_its_truth() {
-    all_scenarios_match(None);
+    all_scenarios_match(None, None);
+}
+
+/// A tolerance 50 times tighter (1e-5 of the diagonal: 11 µm on the cabinet)
+/// changes no first contact beyond the bound and no status: rest pairs at
+/// distance 0 stay rest pairs, and nothing that was clear becomes a contact.
+#[test]
+fn every_analytic_scenario_matches_its_truth_at_a_tolerance_of_1e_5_diagonal() {
+    all_scenarios_match(None, Some(1e-5));
 }
 
 /// The default step (twice the tolerance) is not a lucky one: sampling eight
 /// times finer finds the same contacts.
 #[test]
 fn every_analytic_scenario_matches_its_truth_with_an_eight_times_finer_step() {
-    all_scenarios_match(Some(0.25));
+    all_scenarios_match(Some(0.25), None);
 }

@@ -148,6 +148,34 @@ fn hand_checked_expectations_on_shared_assets() {
                 && r.links.contains(&"link_1".to_string())),
         "{rest:?}"
     );
+    // The lower door (`joint_0`) rests on the body (`link_2`) a hair apart:
+    // fcl reports them in contact at q = 0. A pair within the tolerance is a
+    // rest pair, so the door is not blocked at its reference any more; it
+    // opens until its handle meets the body, where the python-fcl peer (which
+    // ignores rest pairs) puts it too: 2.489 rad.
+    let fridge_sweep = fridge.sweep.as_ref().unwrap();
+    assert!(
+        rest.iter()
+            .any(|r| r.links.contains(&"link_0".to_string())
+                && r.links.contains(&"link_2".to_string())),
+        "{rest:?}"
+    );
+    let door = fridge_sweep
+        .sweeps
+        .iter()
+        .find(|s| s.joint == "joint_0")
+        .unwrap();
+    assert_ne!(door.status.upper, Status::BlockedAtReference, "{door:?}");
+    let up = door
+        .first_contact
+        .upper
+        .as_ref()
+        .expect("the handle meets the body");
+    assert_eq!(
+        up.links,
+        ["handle_link_0".to_string(), "link_2".to_string()]
+    );
+    assert!((up.q - 2.489).abs() < 2e-3, "{up:?}");
     // The bottle cap's limits exclude 0: the reference is clamped to -0.008.
     let bottle = sweep(&root.join("genesis/3763_bottle/mobility.urdf"));
     let setup = &bottle.sweep.as_ref().unwrap().sweep_setup;

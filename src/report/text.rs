@@ -217,6 +217,24 @@ pub fn sweep_table(sweep: &crate::sweep::SweepReport, style: Style) -> String {
             paint(s.status.upper),
             paint(s.status.lower)
         );
+        if let (Some(p), Some(c)) = (&s.penetration, &s.contact_class) {
+            let class = |c: crate::sweep::ContactClass| {
+                serde_json::to_value(c)
+                    .ok()
+                    .and_then(|v| v.as_str().map(str::to_string))
+                    .unwrap_or_default()
+            };
+            let _ = writeln!(
+                out,
+                "    {:<28} depth up to limit: upper {:.3e} ({}), lower {:.3e} ({}); graze {:.3e}",
+                "",
+                p.upper.max_depth,
+                class(c.upper),
+                p.lower.max_depth,
+                class(c.lower),
+                s.graze.unwrap_or(0.0)
+            );
+        }
     }
     out
 }

@@ -446,6 +446,68 @@ pub fn mimic_gripper() -> (AssetSpec, Value) {
     )
 }
 
+/// A single-sided quad (two triangles) with corners `c` in order.
+fn sheet(c: [DVec3; 4]) -> crate::mesh::TriMesh {
+    crate::mesh::TriMesh {
+        vertices: c.iter().map(|p| p.as_vec3()).collect(),
+        triangles: vec![[0, 1, 2], [0, 2, 3]],
+    }
+}
+
+/// The refrigerator case: the cabinet door resting at exactly distance 0 on a
+/// carcass made of open single sheets (left, right, top, bottom, back; no
+/// thickness, no inside), whose front edges lie in the door's back face. The
+/// pair is a rest pair (distance 0 ≤ tolerance), so opening is free until the
+/// door meets the wall beside the cabinet, at the same angle as the boxed door.
+pub fn door_on_sheet_frame() -> (AssetSpec, Value) {
+    let door = Door::new(1.0);
+    let (mut spec, dims, _) = door.build("door_on_sheet_frame");
+    let Dims { w, d, h, .. } = dims;
+    // Keep only the wall (the last box) and replace the carcass by sheets.
+    let wall = *spec.links[0].boxes.last().expect("the door has a wall");
+    spec.links[0].boxes = vec![wall];
+    // The door stops 2 mm short of the right sheet: closing inward, a full-width
+    // door's outer corner would dip t²/2W (0.33 mm) past it, a contact at some
+    // tolerances and not others. Its far outer corner meets the wall at x = −c.
+    let (t, c, dw) = (door.thickness, door.wall.expect("a wall"), w - 0.002);
+    spec.links[1].boxes = vec![Cuboid::new(v(0.0, -t, 0.0), v(dw, 0.0, h))];
+    let q = (-c / (dw * dw + t * t).sqrt()).acos() - t.atan2(dw);
+    for quad in [
+        [
+            v(0.0, 0.0, 0.0),
+            v(0.0, d, 0.0),
+            v(0.0, d, h),
+            v(0.0, 0.0, h),
+        ],
+        [v(w, 0.0, 0.0), v(w, 0.0, h), v(w, d, h), v(w, d, 0.0)],
+        [
+            v(0.0, 0.0, 0.0),
+            v(w, 0.0, 0.0),
+            v(w, d, 0.0),
+            v(0.0, d, 0.0),
+        ],
+        [v(0.0, 0.0, h), v(0.0, d, h), v(w, d, h), v(w, 0.0, h)],
+        [v(0.0, d, 0.0), v(w, d, 0.0), v(w, d, h), v(0.0, d, h)],
+    ] {
+        spec.with_mesh("base", sheet(quad));
+    }
+    // Closing inward, the door swings into the open carcass without meeting
+    // anything within the searched quarter range (it reaches the back sheet at
+    // asin(D/W'), 0.99 rad).
+    let joints = json!({"door_hinge": contact(json!(q), Value::Null, json!("limit-past-contact"), json!("free-past-limit"), ["door", "base"])});
+    (
+        spec,
+        truth(
+            "door_on_sheet_frame",
+            1.0,
+            dims.diagonal(),
+            joints,
+            &["C001", "C006"],
+            &["C002", "C003", "C004", "C008"],
+        ),
+    )
+}
+
 /// Every sweep scenario with its directory name.
 pub fn all() -> Vec<(&'static str, (AssetSpec, Value))> {
     vec![
@@ -462,5 +524,6 @@ pub fn all() -> Vec<(&'static str, (AssetSpec, Value))> {
         ("contained_box", contained_box()),
         ("handle_chain", handle_chain()),
         ("mimic_gripper", mimic_gripper()),
+        ("door_on_sheet_frame", door_on_sheet_frame()),
     ]
 }

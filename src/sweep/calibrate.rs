@@ -4,7 +4,7 @@
 //! zero-mass inertials and reorders elements, so it is not used: the new values
 //! are spliced into the original text, and every other byte stays as it was.
 
-use super::{Status, SweepReport};
+use super::{ContactClass, Status, SweepReport};
 use serde::Serialize;
 
 /// One limit attribute to change.
@@ -33,13 +33,52 @@ pub fn plan(report: &SweepReport, margin: Option<f64>) -> Vec<LimitEdit> {
             continue; // URDF ignores continuous joints' bounds
         }
         let m = margin.unwrap_or(2.0 * s.tolerance_q);
-        for (bound, status, old, free_end, dir) in [
-            ("upper", s.status.upper, declared[1], free[1], 1.0),
-            ("lower", s.status.lower, declared[0], free[0], -1.0),
+        let class = |up: bool| {
+            s.contact_class
+                .as_ref()
+                .map_or(ContactClass::PassesThrough, |c| {
+                    if up { c.upper } else { c.lower }
+                })
+        };
+        let deep = |up: bool| {
+            s.penetration.as_ref().and_then(|p| {
+                if up {
+                    p.upper.q_beyond_graze
+                } else {
+                    p.lower.q_beyond_graze
+                }
+            })
+        };
+        for (bound, status, old, free_end, dir, class, deep) in [
+            (
+                "upper",
+                s.status.upper,
+                declared[1],
+                free[1],
+                1.0,
+                class(true),
+                deep(true),
+            ),
+            (
+                "lower",
+                s.status.lower,
+                declared[0],
+                free[0],
+                -1.0,
+                class(false),
+                deep(false),
+            ),
         ] {
+            // A graze (never deeper than `--graze` up to the limit) keeps its
+            // limit; otherwise the limit stops where the contact gets deeper
+            // than the graze depth (the first contact itself with `--graze 0`).
+            if class == ContactClass::Graze {
+                continue;
+            }
+            let stop = deep.unwrap_or(free_end);
             let new = match status {
-                Status::LimitPastContact => {
-                    let backed = free_end - dir * m;
+                Status::LimitPastContact | Status::BlockedAtReference => {
+                    let backed = stop - dir * m;
                     // Never back off past the reference: that would flip the range.
                     if (backed - s.reference) * dir < 0.0 {
                         s.reference
@@ -47,7 +86,6 @@ pub fn plan(report: &SweepReport, margin: Option<f64>) -> Vec<LimitEdit> {
                         backed
                     }
                 }
-                Status::BlockedAtReference => s.reference,
                 _ => continue,
             };
             if (new - old) * dir < 0.0 {

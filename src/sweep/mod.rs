@@ -10,6 +10,7 @@
 pub mod adjacency;
 pub mod calibrate;
 pub mod clearance;
+pub mod depth;
 pub mod exact;
 pub mod rest;
 pub mod rules;
@@ -43,6 +44,15 @@ pub struct SweepOptions {
     /// bridging links without geometry), whose hulls robot descriptions let
     /// overlap around the joint.
     pub skip_adjacent: bool,
+    /// Depth (asset units) up to which a contact is a graze, not a pass-through;
+    /// default [`DEFAULT_GRAZE`] × the moving part's bounding-box diagonal.
+    /// 0: every contact passes through.
+    pub graze: Option<f64>,
+    /// Measure depth (experimental, `--depth`): open-shell rest pairs are
+    /// tested by how far points cross each other's sheets instead of being
+    /// left out (C008), and every contact gets a depth profile, a class
+    /// (graze or passes-through) and, for grazes, C009 instead of C001.
+    pub depth: bool,
 }
 
 impl Default for SweepOptions {
@@ -52,6 +62,8 @@ impl Default for SweepOptions {
             step: None,
             max_samples: 200_000,
             skip_adjacent: false,
+            graze: None,
+            depth: false,
         }
     }
 }
@@ -70,6 +82,44 @@ pub const PAST_LIMIT_TOLERANCES: f64 = 20.0;
 
 /// Bisection stops when the bracket is narrower than this (rad, or asset units).
 pub const RESOLUTION: f64 = 1e-9;
+
+/// Default graze depth as a fraction of the moving part's bounding-box
+/// diagonal (1 cm on a 1 m door): a hinge axis a little off digs this deep.
+pub const DEFAULT_GRAZE: f64 = 0.01;
+
+/// Depth samples from a first contact to the end of the search.
+pub const PROFILE_SAMPLES: usize = 48;
+
+/// How deep a direction's contact goes, from the first contact on (asset units).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Penetration {
+    /// Largest excess depth between the reference and the declared limit.
+    pub max_depth: f64,
+    pub q_at_max: Option<f64>,
+    /// `[moving link, other link]` at the deepest point.
+    pub links: Option<[String; 2]>,
+    /// Excess depth at the declared limit.
+    pub depth_at_limit: f64,
+    /// Largest excess depth searched past the declared limit.
+    pub max_depth_past_limit: f64,
+    /// First value at which the excess depth exceeds the graze depth (where
+    /// `calibrate` stops the limit); null when it never does within the search.
+    pub q_beyond_graze: Option<f64>,
+    /// `[q, depth]` samples from the first contact to the end of the search.
+    pub profile: Vec<[f64; 2]>,
+}
+
+/// Severity of a direction's contact before its limit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactClass {
+    /// No contact before the limit.
+    None,
+    /// Shallower than the graze depth all the way to the limit.
+    Graze,
+    /// Deeper than the graze depth before the limit.
+    PassesThrough,
+}
 
 #[derive(Clone, Debug, Serialize)]
 pub struct Contact {
@@ -110,6 +160,14 @@ pub struct JointSweep {
     pub searched: Option<[f64; 2]>,
     pub first_contact: Directions<Option<Contact>>,
     pub status: Directions<Status>,
+    /// Depth along the sweep after each first contact (with `--depth`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub penetration: Option<Directions<Penetration>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_class: Option<Directions<ContactClass>>,
+    /// The graze depth used (asset units; with `--depth`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub graze: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
     pub moving_links: Vec<String>,
@@ -182,7 +240,7 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
     } else {
         HashSet::new()
     };
-    let rest_contacts = find_rest_contacts(&mut world, kin, &rigid, &skipped, tol_w);
+    let rest_contacts = find_rest_contacts(&mut world, kin, &rigid, &skipped, tol_w, options.depth);
     let copies = find_copies(&world, &rest_contacts, tol_w);
     let rest_index: HashMap<(usize, usize), usize> = rest_contacts
         .iter()
@@ -352,6 +410,7 @@ fn find_rest_contacts(
     rigid: &[usize],
     skipped: &HashSet<(usize, usize)>,
     tol_w: f32,
+    sheets: bool,
 ) -> Vec<RestContact> {
     let candidates = world.candidates();
     let touching: HashSet<(usize, usize)> = candidates
@@ -396,7 +455,7 @@ fn find_rest_contacts(
             } else {
                 (b, a)
             };
-            let mut rc = rest::measure(world, x, y, tol_w, contained);
+            let mut rc = rest::measure(world, x, y, tol_w, contained, sheets);
             if contained {
                 rc.overlap = None;
             }
@@ -468,6 +527,10 @@ enum PairTest {
     /// than the tolerance (depths in the rest contact `.2`), or the rest of `.1`
     /// crossed exactly.
     Depth(usize, usize, usize),
+    /// An open-shell rest pair measured by depth (sheet pair `.2` of the world):
+    /// some point crossed the other's band deeper than its allowance plus the
+    /// tolerance, or the triangles outside the two bands meet exactly.
+    Sheet(usize, usize, usize),
 }
 
 impl PairTest {
@@ -476,7 +539,8 @@ impl PairTest {
             PairTest::Plain(a, b)
             | PairTest::Eroded(a, b)
             | PairTest::AwayFromRest(a, b)
-            | PairTest::Depth(a, b, _) => (a, b),
+            | PairTest::Depth(a, b, _)
+            | PairTest::Sheet(a, b, _) => (a, b),
         }
     }
 }
@@ -502,6 +566,9 @@ enum ProbeKind {
     /// Some sampled vertex of rest pair `rest` lies deeper than at rest by more
     /// than the tolerance.
     Depth { a: usize, b: usize, rest: usize },
+    /// Some point of sheet pair `sheet` crossed the other link's band deeper
+    /// than its allowance plus the tolerance.
+    Sheet { sheet: usize },
 }
 
 impl PairTest {
@@ -523,6 +590,11 @@ impl PairTest {
             PairTest::Depth(a, b, r) => vec![
                 surfaces((a, plain), (b, other(a)), false),
                 ProbeKind::Depth { a, b, rest: r },
+            ],
+            PairTest::Sheet(a, b, k) => vec![
+                surfaces((a, plain), (b, other(a)), false),
+                surfaces((a, other(b)), (b, rest(a)), false),
+                ProbeKind::Sheet { sheet: k },
             ],
         };
         kinds
@@ -598,6 +670,9 @@ impl JointContext<'_> {
                 upper: Status::NotSwept,
                 lower: Status::NotSwept,
             },
+            penetration: None,
+            contact_class: None,
+            graze: None,
             reason: None,
             moving_links: moving
                 .iter()
@@ -636,6 +711,15 @@ impl JointContext<'_> {
         let mut free = [ends.0, ends.1];
         let mut contacts: [Option<Contact>; 2] = [None, None];
         let mut status = [Status::Ok, Status::Ok];
+        let mut depths = [Penetration::default(), Penetration::default()];
+        let mut classes = [ContactClass::None, ContactClass::None];
+        let graze = self
+            .options
+            .graze
+            .unwrap_or_else(|| DEFAULT_GRAZE * self.moving_diagonal(&moving) / self.world.scale);
+        if self.options.depth {
+            out.graze = Some(graze);
+        }
         for (d, (limit, end)) in [(1usize, (limits.1, ends.1)), (0usize, (limits.0, ends.0))] {
             if (end - r).abs() <= f64::EPSILON * r.abs().max(1.0) {
                 free[d] = r;
@@ -664,8 +748,32 @@ impl JointContext<'_> {
                         Status::Ok
                     };
                     contacts[d] = Some(self.describe(ji, q, &hit));
+                    let before_limit = matches!(
+                        status[d],
+                        Status::LimitPastContact | Status::BlockedAtReference
+                    );
+                    if !self.options.depth {
+                        continue;
+                    }
+                    depths[d] = self.penetration(ji, &pairs, (r, limit, end), (q, hit.test), graze);
+                    classes[d] = match before_limit {
+                        false => ContactClass::None,
+                        true if depths[d].max_depth > graze => ContactClass::PassesThrough,
+                        true => ContactClass::Graze,
+                    };
                 }
             }
+        }
+        if self.options.depth {
+            let [lower_p, upper_p] = depths;
+            out.penetration = Some(Directions {
+                upper: upper_p,
+                lower: lower_p,
+            });
+            out.contact_class = Some(Directions {
+                upper: classes[1],
+                lower: classes[0],
+            });
         }
         let [lower_c, upper_c] = contacts;
         out.free = Some(free);
@@ -680,6 +788,140 @@ impl JointContext<'_> {
         out.samples = self.world.pose_queries - q0;
         out.pair_tests = self.world.pair_tests - t0_tests;
         out.time_ms = t0.elapsed().as_secs_f64() * 1e3;
+        out
+    }
+
+    /// Bounding-box diagonal of the moving links at the reference (world units).
+    fn moving_diagonal(&self, moving: &[usize]) -> f64 {
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        self.for_each_moving_vertex(moving, |_, p| {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        });
+        let d = (hi - lo).length();
+        if d.is_finite() { d } else { 0.0 }
+    }
+
+    /// The excess depth (world units) at joint value `q` of every sheet pair
+    /// of the sweep and of `extra` (sides taken just before the first contact,
+    /// counted only past `extra_from`), with the deepest pair.
+    fn depth_at(
+        &mut self,
+        ji: usize,
+        q: f64,
+        sheets: &[usize],
+        extra: Option<&(depth::SheetPair, f64, f64)>,
+        reach: f64,
+    ) -> (f64, Option<(usize, usize)>) {
+        let mut qs = self.reference.to_vec();
+        qs[ji] = q;
+        self.world.pose_links(&qs);
+        let tol = self.tol_w as f64;
+        let mut best = (0.0, None);
+        for &k in sheets {
+            if let Some(d) = self.world.sheet_depth(k, tol, reach)
+                && d.excess > best.0
+            {
+                let sp = &self.world.sheet_pairs[k];
+                best = (d.excess, Some((sp.a, sp.b)));
+            }
+        }
+        if let Some((sp, from, dir)) = extra
+            && (q - from) * dir > 0.0
+            && let Some(d) = self.world.loose_sheet_depth(sp, tol, reach)
+            && d.excess > best.0
+        {
+            best = (d.excess, Some((sp.a, sp.b)));
+        }
+        best
+    }
+
+    /// Depth along one direction from its first contact `(qc, test)` to the
+    /// end of the search: sampled at [`PROFILE_SAMPLES`] values and the limit,
+    /// and the value where it first exceeds `graze` refined by bisection. The
+    /// pair that made the first contact is measured with sides taken just
+    /// before it (it may have been apart at rest); rest pairs of open shells
+    /// keep their rest sides. Points are looked for up to twice the graze
+    /// depth past the faces they crossed, so deeper values read as that.
+    fn penetration(
+        &mut self,
+        ji: usize,
+        pairs: &[PairTest],
+        (r, limit, end): (f64, f64, f64),
+        (qc, test): (f64, PairTest),
+        graze: f64,
+    ) -> Penetration {
+        let dir = (end - r).signum();
+        let scale = self.world.scale;
+        let graze_w = graze * scale;
+        let tol = self.tol_w as f64;
+        let reach = 2.0 * graze_w + tol;
+        let sheets: Vec<usize> = pairs
+            .iter()
+            .filter_map(|p| match p {
+                PairTest::Sheet(_, _, k) => Some(*k),
+                _ => None,
+            })
+            .collect();
+        let q_free = qc - dir * 2.0 * RESOLUTION;
+        let mut qs = self.reference.to_vec();
+        qs[ji] = q_free;
+        self.world.pose_links(&qs);
+        let (a, b) = test.links();
+        let near = (2.0 * graze_w).max(2.0 * tol) as f32;
+        let extra = self
+            .world
+            .sheet_pair_here(a, b, near, tol, 2.0 * tol)
+            .map(|sp| (sp, q_free, dir));
+        let mut out = Penetration::default();
+        let past = |q: f64| (q - limit) * dir > 0.0;
+        let mut samples: Vec<f64> = (0..=PROFILE_SAMPLES)
+            .map(|i| qc + (end - qc) * i as f64 / PROFILE_SAMPLES as f64)
+            .collect();
+        if (limit - qc) * dir > 0.0 {
+            samples.push(limit);
+        }
+        samples.sort_by(|x, y| ((x - qc) * dir).total_cmp(&((y - qc) * dir)));
+        let mut prev: Option<(f64, f64)> = None;
+        for q in samples {
+            let (d, pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), reach);
+            let depth = d / scale;
+            out.profile.push([q, depth]);
+            if q == limit {
+                out.depth_at_limit = depth;
+            }
+            if past(q) {
+                out.max_depth_past_limit = out.max_depth_past_limit.max(depth);
+            } else if depth > out.max_depth {
+                out.max_depth = depth;
+                out.q_at_max = Some(q);
+                out.links = pair.map(|(x, y)| {
+                    let moving = self.kin.moving_links(ji);
+                    let (m, o) = if moving.contains(&x) { (x, y) } else { (y, x) };
+                    [
+                        self.kin.link_names[m].clone(),
+                        self.kin.link_names[o].clone(),
+                    ]
+                });
+            }
+            if out.q_beyond_graze.is_none() && d > graze_w {
+                // Refine between the last shallow sample and this one.
+                let (mut lo, mut hi) = (prev.map_or(qc, |p| p.0), q);
+                for _ in 0..30 {
+                    let mid = 0.5 * (lo + hi);
+                    if self.depth_at(ji, mid, &sheets, extra.as_ref(), reach).0 > graze_w {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                out.q_beyond_graze = Some(if graze_w <= 0.0 { qc } else { hi });
+            }
+            prev = Some((q, d));
+        }
+        if graze_w <= 0.0 {
+            out.q_beyond_graze = Some(qc);
+        }
         out
     }
 
@@ -747,10 +989,11 @@ impl JointContext<'_> {
                 None => PairTest::Plain(a, b),
                 Some(&i) => {
                     let rc = &self.rest[i];
-                    match (rc.erosion, &rc.rest_depths) {
-                        (Some(_), _) => PairTest::Eroded(rc.index.0, rc.index.1),
-                        (None, Some(_)) => PairTest::Depth(rc.index.0, rc.index.1, i),
-                        (None, None) => PairTest::AwayFromRest(rc.index.0, rc.index.1),
+                    match (rc.erosion, &rc.rest_depths, rc.sheet) {
+                        (Some(_), _, _) => PairTest::Eroded(rc.index.0, rc.index.1),
+                        (None, Some(_), _) => PairTest::Depth(rc.index.0, rc.index.1, i),
+                        (None, None, Some(k)) => PairTest::Sheet(rc.index.0, rc.index.1, k),
+                        (None, None, None) => PairTest::AwayFromRest(rc.index.0, rc.index.1),
                     }
                 }
             })
@@ -1045,6 +1288,22 @@ impl JointContext<'_> {
             }
             // Depth probes watch an overlap: never certified.
             ProbeKind::Depth { .. } => 0.0,
+            // No point can cross a band deeper than the reach before the bands
+            // come that close.
+            ProbeKind::Sheet { sheet } => {
+                let sp = &self.world.sheet_pairs[sheet];
+                let movers = [sp.a, sp.b]
+                    .iter()
+                    .filter(|l| motions.contains_key(l))
+                    .count() as f64;
+                let gap = self.world.sheet_gap(sheet) - self.sheet_reach() - sp.max_allowance();
+                let travel = gap * bounds.per_unit / movers.max(1.0);
+                if travel >= bounds.floor {
+                    travel.min(bounds.cap.max(bounds.floor))
+                } else {
+                    0.0
+                }
+            }
         };
         if travel > 0.0 {
             return Certificate {
@@ -1070,8 +1329,16 @@ impl JointContext<'_> {
         }
     }
 
+    /// How far past its allowance a watched point is looked for: a point can
+    /// move at most a step between samples, so a crossing is seen before it
+    /// gets deeper than the tolerance plus a step.
+    fn sheet_reach(&self) -> f64 {
+        self.tol_w as f64 + 2.0 * self.step_w
+    }
+
     fn colliding(&mut self, probes: &[Probe]) -> Option<Hit> {
         let tol = self.tol_w;
+        let reach = self.sheet_reach();
         for p in probes {
             let hit = match p.kind {
                 ProbeKind::Surfaces { a, b, containment } => {
@@ -1086,6 +1353,10 @@ impl JointContext<'_> {
                     (Some(now), Some(then)) => now.iter().zip(then).any(|(n, t)| *n > *t + tol),
                     _ => false,
                 },
+                ProbeKind::Sheet { sheet } => self
+                    .world
+                    .sheet_depth(sheet, tol as f64, reach)
+                    .is_some_and(|d| d.excess > tol as f64),
             };
             if hit {
                 return Some(Hit { test: p.pair });
@@ -1104,6 +1375,26 @@ impl JointContext<'_> {
             PairTest::Plain(..) => self
                 .world
                 .contact_point(a, Variant::Plain, b, Variant::Plain),
+            PairTest::Sheet(_, _, k) => {
+                let reach = self.sheet_reach();
+                match self.world.sheet_depth(k, self.tol_w as f64, reach) {
+                    Some(d) if d.excess > self.tol_w as f64 => {
+                        let s = self.world.scale;
+                        Some([d.at.x / s, d.at.y / s, d.at.z / s])
+                    }
+                    _ => self
+                        .world
+                        .contact_point(a, Variant::Plain, b, Variant::OtherPartFor(a))
+                        .or_else(|| {
+                            self.world.contact_point(
+                                a,
+                                Variant::OtherPartFor(b),
+                                b,
+                                Variant::RestPartFor(a),
+                            )
+                        }),
+                }
+            }
             PairTest::Depth(..) | PairTest::AwayFromRest(..) => self
                 .world
                 .contact_point(a, Variant::Plain, b, Variant::OtherPartFor(a))

@@ -35,6 +35,12 @@ pub struct RestContact {
     /// Whether the sweep can tell when this overlap grows. When it cannot, only
     /// the other link's triangles away from the rest contact are tested.
     pub tracked: bool,
+    /// How the sweep measures it: `erosion`, `vertex-depth` (closed meshes),
+    /// `sheet-depth` (open shells, [`super::depth`]) or `none`.
+    pub measure: &'static str,
+    /// For `sheet-depth`: index into the world's sheet pairs.
+    #[serde(skip)]
+    pub sheet: Option<usize>,
 }
 
 /// Vertices per link used for depth tracking of inseparable pairs.
@@ -51,6 +57,7 @@ pub fn measure(
     b: usize,
     tolerance_world: f32,
     contained: bool,
+    sheets: bool,
 ) -> RestContact {
     let names = [
         world.kin.link_names[a].clone(),
@@ -96,10 +103,16 @@ pub fn measure(
                     lo = mid;
                 }
             }
-            (
-                Some(hi as f64 / world.scale),
-                Some(s * (hi + tolerance_world)),
-            )
+            // The tolerant copy must still clear the other link: an open shell
+            // whose normals point inwards grows under a positive erosion.
+            let e = [s, -s]
+                .into_iter()
+                .map(|s| s * (hi + tolerance_world))
+                .find(|&e| separated_at(world, e));
+            match e {
+                Some(e) => (Some(hi as f64 / world.scale), Some(e)),
+                None => (None, None),
+            }
         }
     };
     world.drop_probe();
@@ -130,7 +143,22 @@ pub fn measure(
             .unwrap_or(0.0);
         world.add_split(b, a, tolerance_world + overlap_w);
     }
-    let tracked = erosion.is_some() || rest_depths.is_some();
+    // Open shells that no erosion separates: measured by how far points of
+    // each cross the other's sheets (the band is twice the tolerance wide, so
+    // float noise at distance ≈ tol does not decide which faces are in it).
+    let sheet = if sheets && erosion.is_none() && rest_depths.is_none() {
+        let t = tolerance_world as f64;
+        world.add_sheet_pair(a, b, 2.0 * tolerance_world, t, 2.0 * t)
+    } else {
+        None
+    };
+    let measure = match (erosion, &rest_depths, sheet) {
+        (Some(_), _, _) => "erosion",
+        (None, Some(_), _) => "vertex-depth",
+        (None, None, Some(_)) => "sheet-depth",
+        _ => "none",
+    };
+    let tracked = erosion.is_some() || rest_depths.is_some() || sheet.is_some();
     RestContact {
         links: names,
         overlap: overlap.or(deepest.map(|d| d as f64 / world.scale)),
@@ -140,6 +168,8 @@ pub fn measure(
         erosion,
         rest_depths,
         tracked,
+        measure,
+        sheet,
     }
 }
 

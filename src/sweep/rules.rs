@@ -64,6 +64,16 @@ pub static REST_PAIR_UNCHECKED: Rule = Rule {
     fix: "Give the links closed (watertight) collision meshes, or move the part so it only touches the other link at rest; either makes the pair measurable.",
 };
 
+pub static CONTACT_GRAZE: Rule = Rule {
+    code: "C009",
+    name: "contact-graze",
+    severity: Severity::Warning,
+    summary: "A part touches other geometry before its limit, but stays shallower than the graze depth (`--graze`) all the way to the limit.",
+    why: "A hinge axis or pivot a little off (typical of generated and reconstructed assets) makes a door edge dig a fraction of a millimetre into its frame as it turns: a small axis error, not a part swinging through a wall (C001). Simulators push such contacts apart with small forces; the asset works, but its joint is not quite where the geometry says.",
+    example: "joint `door`: upper: `door` grazes `body` from q = 0.0021, at most 0.4 mm deep up to the limit (graze 8 mm)",
+    fix: "Move the joint origin or axis so the part clears its body (the contact point shows where), or accept the graze; `--graze 0` counts every contact as passing through.",
+};
+
 pub static FREE_PAST_LIMIT: Rule = Rule {
     code: "C006",
     name: "free-past-limit",
@@ -91,6 +101,7 @@ pub static ALL: &[&Rule] = &[
     &FUSED_PART,
     &REST_OVERLAP,
     &REST_PAIR_UNCHECKED,
+    &CONTACT_GRAZE,
     &FREE_PAST_LIMIT,
     &NOT_SWEPT,
 ];
@@ -142,35 +153,71 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
             );
             continue;
         }
-        for (dir, status, contact, declared) in [
+        let none = super::Directions {
+            upper: super::ContactClass::None,
+            lower: super::ContactClass::None,
+        };
+        let classes = s.contact_class.as_ref().unwrap_or(&none);
+        let flat = super::Directions {
+            upper: super::Penetration::default(),
+            lower: super::Penetration::default(),
+        };
+        let depths = s.penetration.as_ref().unwrap_or(&flat);
+        for (dir, status, contact, declared, class, depth) in [
             (
                 "upper",
                 s.status.upper,
                 &s.first_contact.upper,
                 s.declared.map(|d| d[1]),
+                classes.upper,
+                &depths.upper,
             ),
             (
                 "lower",
                 s.status.lower,
                 &s.first_contact.lower,
                 s.declared.map(|d| d[0]),
+                classes.lower,
+                &depths.lower,
             ),
         ] {
             let declared_text = declared
                 .map(|d| format!("{dir} limit {d}"))
                 .unwrap_or_else(|| format!("{dir} full turn"));
             match (status, contact) {
+                (Status::LimitPastContact | Status::BlockedAtReference, Some(c))
+                    if class == super::ContactClass::Graze =>
+                {
+                    push(
+                        &CONTACT_GRAZE,
+                        subject.clone(),
+                        limit_span,
+                        format!(
+                            "joint `{}`: {dir}: `{}` grazes `{}` from q = {:.6} (point {:.4} {:.4} {:.4}), at most {:.3e} deep up to the {declared_text} (graze depth {:.3e})",
+                            s.joint, c.links[0], c.links[1], c.q, c.point[0], c.point[1], c.point[2], depth.max_depth, s.graze.unwrap_or(0.0)
+                        ),
+                        Some("the joint axis or pivot is probably slightly off; `--graze 0` counts every contact".to_string()),
+                    )
+                }
                 (Status::LimitPastContact, Some(c)) => push(
                     &LIMIT_PAST_CONTACT,
                     subject.clone(),
                     limit_span,
                     format!(
-                        "joint `{}`: {declared_text} passes through geometry; `{}` first touches `{}` at q = {:.6} (point {:.4} {:.4} {:.4})",
-                        s.joint, c.links[0], c.links[1], c.q, c.point[0], c.point[1], c.point[2]
+                        "joint `{}`: {declared_text} passes through geometry; `{}` first touches `{}` at q = {:.6} (point {:.4} {:.4} {:.4}){}",
+                        s.joint, c.links[0], c.links[1], c.q, c.point[0], c.point[1], c.point[2],
+                        if s.penetration.is_some() {
+                            format!(", {:.3e} deep at most before the limit", depth.max_depth)
+                        } else {
+                            String::new()
+                        }
                     ),
                     Some(format!(
                         "set the {dir} limit to about {:.6} (`articheck calibrate`)",
-                        c.q - (c.q - s.reference).signum() * s.tolerance_q
+                        {
+                            let q = depth.q_beyond_graze.unwrap_or(c.q);
+                            q - (q - s.reference).signum() * s.tolerance_q
+                        }
                     )),
                 ),
                 (Status::BlockedAtReference, Some(c)) => push(

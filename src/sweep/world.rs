@@ -75,6 +75,8 @@ pub struct World {
     pub pair_tests: usize,
     /// Distance (world units) a vertex must be inside another mesh to count as contained.
     pub contain_margin: f32,
+    /// Open-shell rest pairs measured by depth ([`super::depth`]).
+    pub sheet_pairs: Vec<super::depth::SheetPair>,
 }
 
 impl World {
@@ -137,6 +139,7 @@ impl World {
             pose_queries: 0,
             pair_tests: 0,
             contain_margin: 0.0,
+            sheet_pairs: Vec::new(),
         })
     }
 
@@ -166,15 +169,39 @@ impl World {
     /// the current poses and the rest, as two shapes used only against `other`
     /// (queried directly; the sweep never runs them through the pipeline).
     pub fn add_split(&mut self, link: usize, other: usize, near: f32) {
-        let (Some(s), Some(o)) = (&self.shapes[link], &self.shapes[other]) else {
+        let Some((rest, far)) = self.split(link, other, near) else {
             return;
+        };
+        let Some(s) = &self.shapes[link] else {
+            return;
+        };
+        for (tris, variant) in [
+            (rest, Variant::RestPartFor(other)),
+            (far, Variant::OtherPartFor(other)),
+        ] {
+            if tris.is_empty() || self.part_shapes.contains_key(&(link, variant)) {
+                continue;
+            }
+            if let Some(shape) = trimesh(s.vertices.clone(), tris, false) {
+                self.part_shapes.insert((link, variant), shape);
+            }
+        }
+    }
+
+    /// `link`'s triangles within `near` of `other` at the current poses, and the rest.
+    fn split(
+        &self,
+        link: usize,
+        other: usize,
+        near: f32,
+    ) -> Option<(Vec<[u32; 3]>, Vec<[u32; 3]>)> {
+        let (Some(s), Some(o)) = (&self.shapes[link], &self.shapes[other]) else {
+            return None;
         };
         let (Some(pl), Some(po)) = (self.poses[link], self.poses[other]) else {
-            return;
+            return None;
         };
-        let Some(other_mesh) = o.shape.as_trimesh() else {
-            return;
-        };
+        let other_mesh = o.shape.as_trimesh()?;
         let to_other = po.inv_mul(&pl);
         let mut rest = Vec::new();
         let mut far = Vec::new();
@@ -192,17 +219,117 @@ impl World {
             });
             if close { rest.push(*t) } else { far.push(*t) }
         }
-        for (tris, variant) in [
-            (rest, Variant::RestPartFor(other)),
-            (far, Variant::OtherPartFor(other)),
-        ] {
-            if tris.is_empty() || self.part_shapes.contains_key(&(link, variant)) {
-                continue;
-            }
-            if let Some(shape) = trimesh(s.vertices.clone(), tris, false) {
-                self.part_shapes.insert((link, variant), shape);
-            }
-        }
+        Some((rest, far))
+    }
+
+    /// A sheet pair for `a`–`b` with sides taken at the current poses (not
+    /// stored): the depth of a contact found by the exact test, measured from
+    /// just before it.
+    pub fn sheet_pair_here(
+        &self,
+        a: usize,
+        b: usize,
+        near: f32,
+        tol: f64,
+        spacing: f64,
+    ) -> Option<super::depth::SheetPair> {
+        let band = |l: usize, o: usize| -> Option<TriMesh> {
+            let (near_tris, _) = self.split(l, o, near)?;
+            let v = self.shapes[l].as_ref()?.vertices.clone();
+            (!near_tris.is_empty())
+                .then(|| TriMesh::new(v, near_tris).ok())
+                .flatten()
+        };
+        let (band_a, band_b) = (band(a, b)?, band(b, a)?);
+        let a_to_b = self.poses64[b]?.inverse() * self.poses64[a]?;
+        let centroids = [self.centroid(a)?, self.centroid(b)?];
+        Some(super::depth::SheetPair::new(
+            a,
+            b,
+            [band_a, band_b],
+            centroids,
+            &a_to_b,
+            tol,
+            spacing,
+            tol + near as f64,
+        ))
+    }
+
+    fn centroid(&self, l: usize) -> Option<glam::DVec3> {
+        let v = &self.shapes[l].as_ref()?.vertices;
+        let sum: glam::DVec3 = v.iter().map(|p| p.as_dvec3()).sum();
+        Some(sum / v.len().max(1) as f64)
+    }
+
+    /// The deepest excess crossing of a sheet pair not stored in the world.
+    pub fn loose_sheet_depth(
+        &self,
+        sp: &super::depth::SheetPair,
+        tol: f64,
+        reach: f64,
+    ) -> Option<super::depth::Deepest> {
+        let (pa, pb) = (self.poses64[sp.a]?, self.poses64[sp.b]?);
+        sp.deepest(&pa, &pb, tol, reach)
+    }
+
+    /// Measures the open-shell rest pair `a`–`b` by depth at the current poses:
+    /// splits each link into its band within `near` of the other and the rest
+    /// (tested exactly), and watches the bands' points (spaced `spacing`)
+    /// against each other's faces. `None` when either band is empty.
+    pub fn add_sheet_pair(
+        &mut self,
+        a: usize,
+        b: usize,
+        near: f32,
+        tol: f64,
+        spacing: f64,
+    ) -> Option<usize> {
+        self.add_split(b, a, near);
+        self.add_split(a, b, near);
+        let band = |w: &World, l: usize, o: usize| {
+            w.part_shapes
+                .get(&(l, Variant::RestPartFor(o)))
+                .and_then(|s| s.as_trimesh().cloned())
+        };
+        let (band_a, band_b) = (band(self, a, b)?, band(self, b, a)?);
+        let a_to_b = self.poses64[b]?.inverse() * self.poses64[a]?;
+        let reach = tol + near as f64;
+        let centroids = [self.centroid(a)?, self.centroid(b)?];
+        let pair = super::depth::SheetPair::new(
+            a,
+            b,
+            [band_a, band_b],
+            centroids,
+            &a_to_b,
+            tol,
+            spacing,
+            reach,
+        );
+        self.sheet_pairs.push(pair);
+        Some(self.sheet_pairs.len() - 1)
+    }
+
+    /// The deepest excess crossing of sheet pair `i` at the last poses, in world
+    /// units and coordinates, looking `reach` past each point's allowance.
+    pub fn sheet_depth(&mut self, i: usize, tol: f64, reach: f64) -> Option<super::depth::Deepest> {
+        self.pair_tests += 1;
+        let sp = self.sheet_pairs.get(i)?;
+        let (pa, pb) = (self.poses64[sp.a]?, self.poses64[sp.b]?);
+        sp.deepest(&pa, &pb, tol, reach)
+    }
+
+    /// Distance between the world boxes of sheet pair `i`'s two bands.
+    pub fn sheet_gap(&self, i: usize) -> f64 {
+        let Some(sp) = self.sheet_pairs.get(i) else {
+            return 0.0;
+        };
+        let (Some(pa), Some(pb)) = (self.poses[sp.a], self.poses[sp.b]) else {
+            return 0.0;
+        };
+        let [ba, bb] = sp.band_boxes();
+        let (x, y) = (ba.transform_by(&pa), bb.transform_by(&pb));
+        let d = (x.mins - y.maxs).max(y.mins - x.maxs).max(Vec3::ZERO);
+        d.length() as f64
     }
 
     /// A throw-away eroded copy of `link`, for measuring rest overlaps with direct
