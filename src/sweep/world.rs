@@ -25,6 +25,9 @@ use std::collections::HashMap;
 
 pub const WORLD_SIZE: f64 = 100_000.0;
 
+/// Triangles as vertex indices.
+type Triangles = Vec<[u32; 3]>;
+
 /// The `other` index of probe copies made by [`World::add_eroded_probe`].
 pub const PROBE: usize = usize::MAX;
 
@@ -189,12 +192,7 @@ impl World {
     }
 
     /// `link`'s triangles within `near` of `other` at the current poses, and the rest.
-    fn split(
-        &self,
-        link: usize,
-        other: usize,
-        near: f32,
-    ) -> Option<(Vec<[u32; 3]>, Vec<[u32; 3]>)> {
+    fn split(&self, link: usize, other: usize, near: f32) -> Option<(Triangles, Triangles)> {
         let (Some(s), Some(o)) = (&self.shapes[link], &self.shapes[other]) else {
             return None;
         };
