@@ -1,11 +1,11 @@
 //! The command line: a thin layer over the library.
 
 use crate::diagnostic::Severity;
-use crate::rules;
 use crate::model::LoadOptions;
 use crate::model::package::PackageMap;
 use crate::pipeline::CheckOptions;
 use crate::report::{self, Gate};
+use crate::rules;
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -38,6 +38,9 @@ pub enum Command {
     /// Sweep a URDF and write a copy whose limits stop at the first contacts
     /// (only the `lower`/`upper` values of the affected <limit> elements change).
     Calibrate(CalibrateArgs),
+    /// Snap joint axes and pivots to the geometry (hinge lines, symmetry axes, bounding
+    /// boxes) and write a copy; the child's origins are compensated, so nothing moves at q = 0.
+    Snap(SnapArgs),
     /// Render one picture of a URDF at a joint vector (CPU ray casting).
     Render(RenderArgs),
     /// Write the asset as a GLB: the link tree with visual meshes and one animation clip
@@ -137,6 +140,10 @@ pub struct CheckArgs {
     /// The asset folder mesh paths must stay in (default: the folder above the URDF's).
     #[arg(long)]
     pub asset_root: Option<PathBuf>,
+    /// View direction for the continuous/limited classifier's representative normal
+    /// (Sketch2Arti's variant; default: the view-free normal scatter).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_point)]
+    pub view: Option<[f32; 3]>,
     /// Write the report to FILE instead of standard output.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -219,6 +226,32 @@ pub struct CalibrateArgs {
     /// Do not test adjacent links against each other (see `check --help`).
     #[arg(long)]
     pub skip_adjacent: bool,
+    /// Snap axes and pivots to the geometry first (as `articheck snap`), then calibrate.
+    #[arg(long)]
+    pub snap: bool,
+    /// Turn continuous joints that collide into revolute joints limited at the contacts.
+    #[arg(long)]
+    pub limit_continuous: bool,
+    #[arg(long = "package", value_parser = parse_package)]
+    pub packages: Vec<(String, PathBuf)>,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct SnapArgs {
+    pub urdf: PathBuf,
+    /// Where to write the snapped URDF.
+    #[arg(short, long, required_unless_present = "in_place")]
+    pub output: Option<PathBuf>,
+    /// Overwrite the input file.
+    #[arg(long)]
+    pub in_place: bool,
+    /// View direction for the representative normal (Sketch2Arti's variant):
+    /// the mean of the normals facing X,Y,Z instead of the view-free scatter.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_point)]
+    pub view: Option<[f32; 3]>,
+    /// Sweep before and after, and print each snapped joint's first contacts.
+    #[arg(long)]
+    pub sweep: bool,
     #[arg(long = "package", value_parser = parse_package)]
     pub packages: Vec<(String, PathBuf)>,
 }
@@ -331,6 +364,7 @@ pub fn run(cli: Cli) -> i32 {
         Command::Check(args) => check(args),
         Command::Explain { code } => explain(code.as_deref()),
         Command::Calibrate(args) => calibrate(args),
+        Command::Snap(args) => snap(args),
         Command::Render(args) => render(args),
         Command::ExportGltf(args) => export_gltf(args),
         Command::Compare(args) => compare(args),
@@ -475,6 +509,10 @@ fn check(args: CheckArgs) -> i32 {
             } else {
                 Severity::Error
             },
+        },
+        snap: crate::snap::SnapOptions {
+            view: args.view.map(|v| glam::Vec3::from_array(v).as_dvec3()),
+            ..Default::default()
         },
         sweep: (!args.no_sweep).then(|| crate::sweep::SweepOptions {
             tolerance: args.tolerance,
@@ -623,28 +661,36 @@ fn render_merged<W: Write>(
     Ok((summary, w))
 }
 
-fn calibrate(args: CalibrateArgs) -> i32 {
-    use crate::sweep::calibrate;
-    let out = match (&args.output, args.in_place) {
+/// `-o OUT` or `--in-place`, never the input by accident.
+fn output_path(urdf: &Path, output: &Option<PathBuf>, in_place: bool) -> Result<PathBuf, i32> {
+    let out = match (output, in_place) {
         (Some(o), false) => o.clone(),
-        (None, true) => args.urdf.clone(),
+        (None, true) => urdf.to_path_buf(),
         _ => {
             eprintln!("articheck: give either -o OUT or --in-place");
-            return EXIT_USAGE;
+            return Err(EXIT_USAGE);
         }
     };
-    let same_file =
-        |a: &std::path::Path, b: &std::path::Path| match (a.canonicalize(), b.canonicalize()) {
-            (Ok(x), Ok(y)) => x == y,
-            _ => false,
-        };
-    if !args.in_place && same_file(&args.urdf, &out) {
+    let same_file = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    };
+    if !in_place && same_file(urdf, &out) {
         eprintln!(
             "articheck: -o {} is the input file\n  hint: pass --in-place to overwrite it",
             out.display()
         );
-        return EXIT_USAGE;
+        return Err(EXIT_USAGE);
     }
+    Ok(out)
+}
+
+fn calibrate(args: CalibrateArgs) -> i32 {
+    use crate::sweep::calibrate;
+    let out = match output_path(&args.urdf, &args.output, args.in_place) {
+        Ok(o) => o,
+        Err(code) => return code,
+    };
     if !lengths_are_positive(&[("--tolerance", args.tolerance), ("--step", args.step)]) {
         return EXIT_USAGE;
     }
@@ -659,6 +705,23 @@ fn calibrate(args: CalibrateArgs) -> i32 {
         packages: PackageMap::from_env(args.packages.clone()),
         ..Default::default()
     };
+    let mut text = text;
+    if args.snap {
+        let asset = crate::model::Asset::from_bytes(&args.urdf, text.as_bytes(), &load);
+        match crate::snap::snap_asset(&asset, &crate::snap::SnapOptions::default()) {
+            Ok((snapped, edits, _)) => {
+                for e in &edits {
+                    println!("{}", crate::snap::write::describe(e));
+                }
+                println!("{} joint(s) snapped", edits.len());
+                text = snapped;
+            }
+            Err(e) => {
+                eprintln!("articheck: {}: {e}", args.urdf.display());
+                return EXIT_FAIL;
+            }
+        }
+    }
     let asset = crate::model::Asset::from_bytes(&args.urdf, text.as_bytes(), &load);
     let options = crate::sweep::SweepOptions {
         tolerance: args.tolerance,
@@ -674,13 +737,23 @@ fn calibrate(args: CalibrateArgs) -> i32 {
         return EXIT_FAIL;
     };
     let edits = calibrate::plan(&report, args.margin);
-    let patched = match calibrate::patch(&text, &edits) {
+    let continuous = if args.limit_continuous {
+        crate::sweep::limit_continuous::plan(&report, args.margin)
+    } else {
+        Vec::new()
+    };
+    let patched = match calibrate::patch(&text, &edits)
+        .and_then(|p| crate::sweep::limit_continuous::patch(&p, &continuous))
+    {
         Ok(p) => p,
         Err(e) => {
             eprintln!("articheck: {}: {e}", args.urdf.display());
             return EXIT_FAIL;
         }
     };
+    for e in &continuous {
+        println!("{}", crate::sweep::limit_continuous::describe(e));
+    }
     if let Err(e) = crate::fsutil::write_atomic(&out, patched.as_bytes()) {
         eprintln!("articheck: cannot write {}: {e}", out.display());
         return EXIT_USAGE;
@@ -689,6 +762,75 @@ fn calibrate(args: CalibrateArgs) -> i32 {
         println!("{}", calibrate::describe(e));
     }
     println!("{} limit(s) changed; wrote {}", edits.len(), out.display());
+    EXIT_PASS
+}
+
+fn snap(args: SnapArgs) -> i32 {
+    let out = match output_path(&args.urdf, &args.output, args.in_place) {
+        Ok(o) => o,
+        Err(code) => return code,
+    };
+    let asset = match load_for_output(&args.urdf, &args.packages) {
+        Ok(a) => a,
+        Err(code) => return code,
+    };
+    if asset.robot.is_none() {
+        eprintln!(
+            "articheck: {}: not a readable URDF\n  hint: `articheck check` explains why",
+            args.urdf.display()
+        );
+        return EXIT_FAIL;
+    }
+    let options = crate::snap::SnapOptions {
+        view: args.view.map(|v| glam::Vec3::from_array(v).as_dvec3()),
+        ..Default::default()
+    };
+    let t0 = std::time::Instant::now();
+    let (patched, edits, alignments) = match crate::snap::snap_asset(&asset, &options) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("articheck: {}: {e}", args.urdf.display());
+            return EXIT_FAIL;
+        }
+    };
+    let elapsed = t0.elapsed().as_secs_f64() * 1e3;
+    for a in &alignments {
+        println!("{}", crate::snap::describe_alignment(a));
+    }
+    for e in &edits {
+        println!("{}", crate::snap::write::describe(e));
+    }
+    if args.sweep && !edits.is_empty() {
+        let load = LoadOptions {
+            packages: PackageMap::from_env(args.packages.clone()),
+            ..Default::default()
+        };
+        let after = crate::model::Asset::from_bytes(&args.urdf, patched.as_bytes(), &load);
+        let options = crate::sweep::SweepOptions::default();
+        let before = crate::sweep::sweep_asset(&asset, &options);
+        let after = crate::sweep::sweep_asset(&after, &options);
+        for e in &edits {
+            let find = |r: &Option<crate::sweep::SweepReport>| {
+                r.as_ref()
+                    .and_then(|r| r.sweeps.iter().find(|s| s.joint == e.joint).cloned())
+            };
+            println!(
+                "joint `{}`: {} -> {}",
+                e.joint,
+                crate::snap::describe_contacts(find(&before).as_ref()),
+                crate::snap::describe_contacts(find(&after).as_ref())
+            );
+        }
+    }
+    if let Err(e) = crate::fsutil::write_atomic(&out, patched.as_bytes()) {
+        eprintln!("articheck: cannot write {}: {e}", out.display());
+        return EXIT_USAGE;
+    }
+    println!(
+        "{} joint(s) snapped in {elapsed:.1} ms; wrote {}",
+        edits.len(),
+        out.display()
+    );
     EXIT_PASS
 }
 

@@ -13,6 +13,8 @@ pub struct CheckOptions {
     pub gate: Gate,
     /// `None` skips the collision sweep (`--no-sweep`).
     pub sweep: Option<SweepOptions>,
+    /// Thresholds and view of the axis snap's measurements (`joints[].alignment`).
+    pub snap: crate::snap::SnapOptions,
 }
 
 /// Checks one URDF. Never fails: an unreadable file becomes an `error` report.
@@ -36,6 +38,7 @@ pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Opt
     };
     let t_load = t0.elapsed();
     let mut diagnostics = checks::run_all(&asset);
+    let alignments = crate::snap::align_asset(&asset, &options.snap);
     let t_checks = t0.elapsed() - t_load;
     let sweep = options
         .sweep
@@ -44,6 +47,12 @@ pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Opt
     if let Some(s) = &sweep {
         diagnostics.extend(sweep::rules::diagnostics(&asset, s));
     }
+    diagnostics.extend(crate::snap::rules::diagnostics(
+        &asset,
+        &alignments,
+        sweep.as_ref(),
+        &options.snap,
+    ));
     let t_sweep = t0.elapsed() - t_load - t_checks;
     let timing = Timing {
         load: ms(t_load),
@@ -53,6 +62,11 @@ pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Opt
     };
     let mut report = AssetReport::new(&asset, diagnostics, options.gate, timing);
     report.sweep = sweep;
+    for a in alignments {
+        if let Some(j) = report.joints.get_mut(a.joint_index) {
+            j.alignment = Some(a);
+        }
+    }
     (report, Some(asset))
 }
 

@@ -1,6 +1,7 @@
 //! From files to a model: URDF reading, package resolution, mesh loading and kinematics.
 
 pub mod asset;
+pub mod edit;
 pub mod kinematics;
 pub mod package;
 pub mod source;

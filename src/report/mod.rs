@@ -79,6 +79,9 @@ pub struct JointInfo {
     pub axis: [f64; 3],
     pub limits: Option<LimitInfo>,
     pub mimic: Option<MimicInfo>,
+    /// How the axis sits on the geometry (movable joints only; `src/snap/`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alignment: Option<crate::snap::Alignment>,
 }
 
 #[derive(Clone, Debug, Default, Serialize)]
@@ -165,6 +168,7 @@ impl AssetReport {
                             multiplier: m.multiplier,
                             offset: m.offset,
                         }),
+                        alignment: None,
                     })
                     .collect();
                 (links, joints)

@@ -4,6 +4,7 @@ pub mod broken;
 pub mod builder;
 pub mod cabinet;
 pub mod contact;
+pub mod hinged;
 pub mod mechanisms;
 
 use std::path::{Path, PathBuf};
@@ -21,6 +22,10 @@ pub static KINDS: &[Kind] = &[
     Kind {
         name: "cabinet_drawer",
         summary: "cabinet whose drawer hits the back panel at a known travel",
+    },
+    Kind {
+        name: "hinged",
+        summary: "doors, lids, a laptop, a flap, a drawer, a wheel, a knob and a fan with known hinges, perturbed (seeded) and exact",
     },
     Kind {
         name: "broken",
@@ -59,10 +64,17 @@ pub fn generate(kind: &str, out: &Path, seed: u64) -> Result<Vec<PathBuf>, Strin
             Ok(v)
         }
         "broken" => broken::write_all(&out.join("broken")).map_err(io),
+        "hinged" => hinged::write_all(out, seed).map_err(io),
         "defaults" | "all" => {
             let mut v = Vec::new();
             let kinds: &[&str] = if kind == "all" {
-                &["cabinet_door", "cabinet_drawer", "sweep", "broken"]
+                &[
+                    "cabinet_door",
+                    "cabinet_drawer",
+                    "sweep",
+                    "broken",
+                    "hinged",
+                ]
             } else {
                 &["cabinet_door", "cabinet_drawer", "sweep"]
             };

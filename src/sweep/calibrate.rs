@@ -64,57 +64,22 @@ pub fn plan(report: &SweepReport, margin: Option<f64>) -> Vec<LimitEdit> {
     edits
 }
 
-#[derive(Debug)]
-pub struct PatchError(pub String);
-
-impl std::fmt::Display for PatchError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
+pub use crate::model::edit::PatchError;
+use crate::model::edit::{self, Splices, format_value};
 
 /// Applies `edits` to the URDF `text`, touching only the attribute values.
 pub fn patch(text: &str, edits: &[LimitEdit]) -> Result<String, PatchError> {
     let doc = roxmltree::Document::parse(text)
         .map_err(|e| PatchError(format!("cannot parse the URDF: {e}")))?;
-    let mut splices: Vec<(std::ops::Range<usize>, String)> = Vec::new();
+    let mut splices = Splices::default();
     for e in edits {
-        let joint = doc
-            .root_element()
-            .children()
-            .find(|n| n.has_tag_name("joint") && n.attribute("name") == Some(e.joint.as_str()))
+        let joint = edit::find_joint(&doc, &e.joint)
             .ok_or_else(|| PatchError(format!("joint `{}` not found", e.joint)))?;
-        let limit = joint
-            .children()
-            .find(|n| n.has_tag_name("limit"))
+        let limit = edit::child(joint, "limit")
             .ok_or_else(|| PatchError(format!("joint `{}` has no <limit>", e.joint)))?;
-        let value = format_value(e.new);
-        match limit.attributes().find(|a| a.name() == e.bound) {
-            Some(a) => splices.push((a.range_value(), value)),
-            None => {
-                // `<limit` is 6 bytes; insert the missing attribute right after it.
-                let at = limit.range().start + "<limit".len();
-                splices.push((at..at, format!(" {}=\"{value}\"", e.bound)));
-            }
-        }
+        splices.set_attribute(limit, e.bound, &format_value(e.new));
     }
-    splices.sort_by_key(|(r, _)| std::cmp::Reverse(r.start));
-    let mut out = text.to_string();
-    for (range, value) in splices {
-        out.replace_range(range, &value);
-    }
-    Ok(out)
-}
-
-/// Enough digits to round-trip nine decimals, without trailing zeros.
-fn format_value(v: f64) -> String {
-    let s = format!("{v:.9}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_string()
-    } else {
-        s.to_string()
-    }
+    Ok(splices.apply(text))
 }
 
 /// The status line a person reads for one edit.

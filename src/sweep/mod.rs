@@ -11,6 +11,7 @@ pub mod adjacency;
 pub mod calibrate;
 pub mod clearance;
 pub mod exact;
+pub mod limit_continuous;
 pub mod rest;
 pub mod rules;
 pub mod speed;

@@ -11,7 +11,7 @@ pub static LIMIT_PAST_CONTACT: Rule = Rule {
     summary: "A joint limit lets the part move through other geometry: the first contact comes before the limit.",
     why: "This is the defect articheck exists to catch: a door whose limit swings it through the wall, a drawer pushed through its back panel. Simulators either explode on the interpenetration or, with self-collision off (the default in PyBullet, Isaac and Genesis), show the impossible motion.",
     example: "<limit lower=\"0\" upper=\"2.0\"/>   <!-- the door meets the side wall at 1.653 rad -->",
-    fix: "Set the limit to the first contact minus a margin: `articheck calibrate model.urdf -o fixed.urdf` does this and changes nothing else.",
+    fix: "Set the limit to the first contact minus a margin: `articheck calibrate model.urdf -o fixed.urdf` does this and changes nothing else. A continuous joint has no limits: `articheck calibrate --limit-continuous` makes it revolute with limits at the contacts.",
 };
 
 pub static BLOCKED_AT_REFERENCE: Rule = Rule {
@@ -99,6 +99,66 @@ pub static ALL: &[&Rule] = &[
 /// it a copy (a door flush in its frame touches on well under a tenth of it).
 pub const COPY_COVERAGE: f64 = 0.9;
 
+/// What to do about a limit past a contact: every hint names a command that does it.
+/// A continuous joint has no limit to move, so `calibrate` alone leaves it; the hint
+/// says so, and warns when the contact also depends on other joints' reference values
+/// (a folded arm), where limits calibrated at the reference hold only there.
+fn limit_hint(asset: &Asset, s: &super::JointSweep, c: &super::Contact, dir: &str) -> String {
+    let at = c.q - (c.q - s.reference).signum() * s.tolerance_q;
+    if s.kind != "continuous" {
+        return format!("set the {dir} limit to about {at:.6} (`articheck calibrate`)");
+    }
+    let others = joints_between(asset, &c.links[0], &c.links[1], &s.joint);
+    let depends = if others.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "; the contact also depends on {} at {} reference value, so the limit holds only in that pose",
+            others
+                .iter()
+                .map(|j| format!("`{j}`"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            if others.len() == 1 { "its" } else { "their" }
+        )
+    };
+    format!(
+        "a continuous joint has no limit to set: `articheck calibrate --limit-continuous` makes it revolute with its {dir} limit at about {at:.6}{depends}"
+    )
+}
+
+/// Movable joints other than `swept` on the chain between links `a` and `b`.
+fn joints_between(asset: &Asset, a: &str, b: &str, swept: &str) -> Vec<String> {
+    let Some(kin) = &asset.kinematics else {
+        return Vec::new();
+    };
+    let chain = |link: &str| {
+        let mut out = Vec::new();
+        let mut l = kin.link_index.get(link).copied();
+        while let Some(li) = l {
+            let Some(ji) = kin.parent_joint[li] else {
+                break;
+            };
+            out.push(ji);
+            l = kin.joints[ji].as_ref().map(|j| j.parent);
+            if out.len() > kin.joints.len() {
+                break;
+            }
+        }
+        out
+    };
+    let (ca, cb) = (chain(a), chain(b));
+    let leader = kin.joint_index.get(swept).copied();
+    ca.iter()
+        .filter(|j| !cb.contains(j))
+        .chain(cb.iter().filter(|j| !ca.contains(j)))
+        .filter_map(|&ji| kin.joints[ji].as_ref())
+        .filter(|j| j.kind.is_single_dof() && j.name != swept)
+        .filter(|j| j.mimic.map(|(l, ..)| Some(l)) != Some(leader))
+        .map(|j| j.name.clone())
+        .collect()
+}
+
 pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     let joint_span = |name: &str| {
@@ -168,10 +228,7 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                         "joint `{}`: {declared_text} passes through geometry; `{}` first touches `{}` at q = {:.6} (point {:.4} {:.4} {:.4})",
                         s.joint, c.links[0], c.links[1], c.q, c.point[0], c.point[1], c.point[2]
                     ),
-                    Some(format!(
-                        "set the {dir} limit to about {:.6} (`articheck calibrate`)",
-                        c.q - (c.q - s.reference).signum() * s.tolerance_q
-                    )),
+                    Some(limit_hint(asset, s, c, dir)),
                 ),
                 (Status::BlockedAtReference, Some(c)) => push(
                     &BLOCKED_AT_REFERENCE,

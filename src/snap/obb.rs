@@ -1,0 +1,120 @@
+//! The moving part's oriented bounding box, for translations and continuous
+//! rotations (Sketch2Arti snaps their direction to the nearest OBB face normal).
+//!
+//! This is the PCA box, not the minimum-volume one: its axes are the eigenvectors
+//! of the area-weighted covariance of the surface (computed exactly per triangle,
+//! so it does not depend on the tessellation's vertex density), its extents the
+//! vertices' spans along them. It is deterministic and exact for boxes, discs and
+//! prisms; when two principal variances are nearly equal the box may turn freely
+//! in their plane, so a face normal in that plane is not a convincing reference
+//! ([`Obb::is_distinct`]) and the symmetry rule or `ambiguous` takes over.
+
+use super::eigen::symmetric_eigen;
+use crate::mesh::TriMesh;
+use glam::{DMat3, DVec3};
+
+/// Principal variances closer than this (relative) make their axes ill-defined.
+pub const DISTINCT_VARIANCE: f64 = 0.02;
+
+#[derive(Clone, Debug)]
+pub struct Obb {
+    pub centre: DVec3,
+    /// Unit axes, largest variance first.
+    pub axes: [DVec3; 3],
+    pub half_extents: DVec3,
+    pub variances: [f64; 3],
+    /// Area-weighted centroid of the surface.
+    pub centroid: DVec3,
+}
+
+impl Obb {
+    pub fn of(mesh: &TriMesh) -> Option<Obb> {
+        let (mut area, mut first, mut second) = (0.0, DVec3::ZERO, DMat3::ZERO);
+        for t in &mesh.triangles {
+            let [a, b, c] = t.map(|i| mesh.vertices[i as usize].as_dvec3());
+            let w = 0.5 * (b - a).cross(c - a).length();
+            if !(w.is_finite() && w > 0.0) {
+                continue;
+            }
+            let m = (a + b + c) / 3.0;
+            area += w;
+            first += w * m;
+            // ∫ x xᵀ dA over a triangle = A/12 (Σ vᵢvᵢᵀ + 9 m mᵀ).
+            second += (outer(a) + outer(b) + outer(c) + outer(m) * 9.0) * (w / 12.0);
+        }
+        if area <= 0.0 {
+            return None;
+        }
+        let centroid = first / area;
+        let covariance = second * (1.0 / area) - outer(centroid);
+        let (variances, axes) = symmetric_eigen(covariance);
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for v in &mesh.vertices {
+            let v = v.as_dvec3();
+            if !v.is_finite() {
+                continue;
+            }
+            let p = DVec3::new(v.dot(axes[0]), v.dot(axes[1]), v.dot(axes[2]));
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        let mid = (lo + hi) * 0.5;
+        Some(Obb {
+            centre: axes[0] * mid.x + axes[1] * mid.y + axes[2] * mid.z,
+            axes,
+            half_extents: (hi - lo) * 0.5,
+            variances,
+            centroid,
+        })
+    }
+
+    /// The box axis closest to `direction`, signed to agree with it.
+    pub fn nearest_axis(&self, direction: DVec3) -> (usize, DVec3) {
+        let k = (0..3)
+            .max_by(|&i, &j| {
+                self.axes[i]
+                    .dot(direction)
+                    .abs()
+                    .total_cmp(&self.axes[j].dot(direction).abs())
+            })
+            .unwrap_or(0);
+        let a = self.axes[k];
+        (k, if a.dot(direction) < 0.0 { -a } else { a })
+    }
+
+    /// Axis `k`'s variance differs from both others by more than [`DISTINCT_VARIANCE`].
+    pub fn is_distinct(&self, k: usize) -> bool {
+        let v = self.variances[k];
+        (0..3).filter(|&i| i != k).all(|i| {
+            let w = self.variances[i];
+            (v - w).abs() > DISTINCT_VARIANCE * v.abs().max(w.abs()).max(f64::MIN_POSITIVE)
+        })
+    }
+}
+
+fn outer(v: DVec3) -> DMat3 {
+    DMat3::from_cols(v * v.x, v * v.y, v * v.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::primitive::cuboid;
+
+    #[test]
+    fn a_turned_box_gives_its_own_axes_and_centre() {
+        let r = glam::DQuat::from_rotation_z(0.4) * glam::DQuat::from_rotation_x(0.2);
+        let t = glam::DAffine3::from_rotation_translation(r, DVec3::new(1.0, 2.0, 3.0));
+        let m =
+            cuboid(glam::Vec3::new(0.5, 0.3, 0.1)).transformed(&crate::model::asset::to_f32(&t));
+        let obb = Obb::of(&m).unwrap();
+        assert!((obb.centre - DVec3::new(1.0, 2.0, 3.0)).length() < 1e-6);
+        assert!(obb.axes[0].dot(r * DVec3::X).abs() > 1.0 - 1e-9);
+        assert!(obb.axes[2].dot(r * DVec3::Z).abs() > 1.0 - 1e-9);
+        assert!((obb.half_extents - DVec3::new(0.25, 0.15, 0.05)).length() < 1e-6);
+        assert!((0..3).all(|k| obb.is_distinct(k)));
+        let (k, a) = obb.nearest_axis(-(r * DVec3::Z) + DVec3::X * 0.1);
+        assert_eq!(k, 2);
+        assert!(a.dot(r * DVec3::Z) < 0.0);
+    }
+}
