@@ -51,7 +51,6 @@ fn element_poses(asset: &Asset) -> Vec<(String, DAffine3)> {
     let mut out = Vec::new();
     for (li, link) in robot.links.iter().enumerate() {
         let Some(p) = poses[li] else { continue };
-        out.push((format!("{} frame", link.name), p));
         for (k, v) in link.visuals.iter().enumerate() {
             out.push((
                 format!("{} visual {k}", link.name),
@@ -261,17 +260,26 @@ fn snapped_text_keeps_every_other_byte() {
         None => l.to_string(),
     };
     let before: Vec<&str> = decorated.lines().collect();
-    let after: Vec<&str> = text
-        .lines()
-        .filter(|l| !(l.trim_start().starts_with("<origin xyz=") && !before.contains(l)))
-        .collect();
-    assert_eq!(before.len(), after.len());
-    for (b, a) in before.iter().zip(&after) {
-        if b != a {
+    let after: Vec<&str> = text.lines().collect();
+    let (mut i, mut k, mut inserted) = (0, 0, 0);
+    while i < before.len() {
+        let (b, a) = (before[i], after[k]);
+        if b == a {
+            i += 1;
+        } else if a.trim_start().starts_with("<origin xyz=") && after.get(k + 1) == Some(&b) {
+            inserted += 1; // an <origin> added to an element that had none
+        } else {
             assert!(b.contains("<origin") || b.contains("<axis"), "{b} -> {a}");
             assert_eq!(blank(b), blank(a));
+            i += 1;
         }
+        k += 1;
     }
+    assert_eq!(k, after.len());
+    assert_eq!(
+        inserted, 2,
+        "the part's visual and collision had no <origin>"
+    );
     assert!(text.contains("<!-- a comment -->") && text.contains("Gazebo/Red"));
 }
 

@@ -6,7 +6,7 @@
 //!   rotation (continuous below 30° to the axis, limited otherwise);
 //! * translations and continuous rotations: [`symmetry`] (a rotational symmetry axis
 //!   near the declared one, through the surface centroid) when there is one, else the
-//!   nearest face normal of the PCA [`obb`] through the box's centre line; neither
+//!   nearest face normal of the [`obb`] (axes from the face normals) through the box's centre line; neither
 //!   convincing: `ambiguous`;
 //! * limited rotations: the [`boundary`] line between the part and its parent;
 //! * [`write`] turns the suggestions into byte-preserving URDF edits that keep every

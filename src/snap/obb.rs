@@ -1,53 +1,62 @@
 //! The moving part's oriented bounding box, for translations and continuous
 //! rotations (Sketch2Arti snaps their direction to the nearest OBB face normal).
 //!
-//! This is the PCA box, not the minimum-volume one: its axes are the eigenvectors
-//! of the area-weighted covariance of the surface (computed exactly per triangle,
-//! so it does not depend on the tessellation's vertex density), its extents the
-//! vertices' spans along them. It is deterministic and exact for boxes, discs and
-//! prisms; when two principal variances are nearly equal the box may turn freely
-//! in their plane, so a face normal in that plane is not a convincing reference
-//! ([`Obb::is_distinct`]) and the symmetry rule or `ambiguous` takes over.
+//! Neither the minimum-volume box nor the PCA box of the points: the box's axes
+//! are the principal directions of the area-weighted face normals (the eigenvectors
+//! of Σ aᵢ nᵢ nᵢᵀ), its extents the vertices' spans along them. The point PCA tilts
+//! on parts that are not symmetric: a drawer, whose front panel sits at one end and
+//! whose top is open, has principal axes 6.6° off its own faces; its facets do not
+//! tilt. For a part built of flat panels these are the panels' normals, for a disc
+//! or a prism its axis and the directions across it, exactly, and without the cost
+//! of a minimum-volume search. When two principal weights are nearly equal the box
+//! may turn freely in their plane, so a face normal in that plane is not a
+//! convincing reference ([`Obb::is_distinct`]) and the symmetry rule or `ambiguous`
+//! takes over. The area-weighted surface centroid is kept for the symmetry rule.
 
 use super::eigen::symmetric_eigen;
 use crate::mesh::TriMesh;
 use glam::{DMat3, DVec3};
 
-/// Principal variances closer than this (relative) make their axes ill-defined.
+/// Principal weights closer than this (relative) make their axes ill-defined ...
 pub const DISTINCT_VARIANCE: f64 = 0.02;
+/// ... unless this fraction of the area faces the axis within [`FACING_DEG`].
+pub const FACING_FRACTION: f64 = 0.1;
+pub const FACING_DEG: f64 = 1.0;
 
 #[derive(Clone, Debug)]
 pub struct Obb {
     pub centre: DVec3,
-    /// Unit axes, largest variance first.
+    /// Unit axes, the most-faced direction first.
     pub axes: [DVec3; 3],
     pub half_extents: DVec3,
+    /// The normal scatter's eigenvalues (fraction of the area facing each axis).
     pub variances: [f64; 3],
     /// Area-weighted centroid of the surface.
     pub centroid: DVec3,
+    /// Fraction of the area whose normal lies within 1° of each axis (either sign).
+    pub facing: [f64; 3],
 }
 
 impl Obb {
     pub fn of(mesh: &TriMesh) -> Option<Obb> {
-        let (mut area, mut first, mut second) = (0.0, DVec3::ZERO, DMat3::ZERO);
+        let (mut area, mut first, mut scatter) = (0.0, DVec3::ZERO, DMat3::ZERO);
         for t in &mesh.triangles {
             let [a, b, c] = t.map(|i| mesh.vertices[i as usize].as_dvec3());
-            let w = 0.5 * (b - a).cross(c - a).length();
+            let cross = (b - a).cross(c - a);
+            let w = 0.5 * cross.length();
             if !(w.is_finite() && w > 0.0) {
                 continue;
             }
-            let m = (a + b + c) / 3.0;
+            let n = cross / (2.0 * w);
             area += w;
-            first += w * m;
-            // ∫ x xᵀ dA over a triangle = A/12 (Σ vᵢvᵢᵀ + 9 m mᵀ).
-            second += (outer(a) + outer(b) + outer(c) + outer(m) * 9.0) * (w / 12.0);
+            first += w * (a + b + c) / 3.0;
+            scatter += outer(n) * w;
         }
         if area <= 0.0 {
             return None;
         }
         let centroid = first / area;
-        let covariance = second * (1.0 / area) - outer(centroid);
-        let (variances, axes) = symmetric_eigen(covariance);
+        let (weights, axes) = symmetric_eigen(scatter * (1.0 / area));
         let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
         for v in &mesh.vertices {
             let v = v.as_dvec3();
@@ -59,12 +68,29 @@ impl Obb {
             hi = hi.max(p);
         }
         let mid = (lo + hi) * 0.5;
+        let mut facing = [0.0; 3];
+        let cos_facing = FACING_DEG.to_radians().cos();
+        for t in &mesh.triangles {
+            let [a, b, c] = t.map(|i| mesh.vertices[i as usize].as_dvec3());
+            let cross = (b - a).cross(c - a);
+            let w = 0.5 * cross.length();
+            if !(w.is_finite() && w > 0.0) {
+                continue;
+            }
+            let n = cross / (2.0 * w);
+            for k in 0..3 {
+                if n.dot(axes[k]).abs() >= cos_facing {
+                    facing[k] += w / area;
+                }
+            }
+        }
         Some(Obb {
             centre: axes[0] * mid.x + axes[1] * mid.y + axes[2] * mid.z,
             axes,
             half_extents: (hi - lo) * 0.5,
-            variances,
+            variances: weights,
             centroid,
+            facing,
         })
     }
 
@@ -82,8 +108,13 @@ impl Obb {
         (k, if a.dot(direction) < 0.0 { -a } else { a })
     }
 
-    /// Axis `k`'s variance differs from both others by more than [`DISTINCT_VARIANCE`].
+    /// Axis `k` is well defined: faces of the part face it exactly (at least
+    /// [`FACING_FRACTION`] of the area within [`FACING_DEG`]: a panel, a cap), or its
+    /// weight differs from both others by more than [`DISTINCT_VARIANCE`].
     pub fn is_distinct(&self, k: usize) -> bool {
+        if self.facing[k] >= FACING_FRACTION {
+            return true;
+        }
         let v = self.variances[k];
         (0..3).filter(|&i| i != k).all(|i| {
             let w = self.variances[i];
@@ -109,12 +140,13 @@ mod tests {
             cuboid(glam::Vec3::new(0.5, 0.3, 0.1)).transformed(&crate::model::asset::to_f32(&t));
         let obb = Obb::of(&m).unwrap();
         assert!((obb.centre - DVec3::new(1.0, 2.0, 3.0)).length() < 1e-6);
-        assert!(obb.axes[0].dot(r * DVec3::X).abs() > 1.0 - 1e-9);
-        assert!(obb.axes[2].dot(r * DVec3::Z).abs() > 1.0 - 1e-9);
-        assert!((obb.half_extents - DVec3::new(0.25, 0.15, 0.05)).length() < 1e-6);
+        // The largest faces (0.5 × 0.3) face z, the smallest (0.3 × 0.1) x.
+        assert!(obb.axes[0].dot(r * DVec3::Z).abs() > 1.0 - 1e-9);
+        assert!(obb.axes[2].dot(r * DVec3::X).abs() > 1.0 - 1e-9);
+        assert!((obb.half_extents - DVec3::new(0.05, 0.15, 0.25)).length() < 1e-6);
         assert!((0..3).all(|k| obb.is_distinct(k)));
         let (k, a) = obb.nearest_axis(-(r * DVec3::Z) + DVec3::X * 0.1);
-        assert_eq!(k, 2);
+        assert_eq!(k, 0);
         assert!(a.dot(r * DVec3::Z) < 0.0);
     }
 }

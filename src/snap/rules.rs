@@ -22,7 +22,7 @@ pub static AXIS_OFF_BOX: Rule = Rule {
     name: "axis-off-box",
     severity: Severity::Warning,
     summary: "A translation's or continuous rotation's axis is off the part's symmetry axis or bounding-box face normal (defaults: more than 0.5°, or a pivot 0.5 % of the part size off).",
-    why: "A wheel that turns about a line tilted off its own axis wobbles and its rim sweeps through the fork; a drawer sliding 1° off its rails rubs its frame. For a part with a rotational symmetry (a hub, a disc, a column) the symmetry axis is the reference, otherwise the nearest face normal of the part's PCA bounding box and the box's centre line.",
+    why: "A wheel that turns about a line tilted off its own axis wobbles and its rim sweeps through the fork; a drawer sliding 1° off its rails rubs its frame. For a part with a rotational symmetry (a hub, a disc, a column) the symmetry axis is the reference, otherwise the nearest face normal of the part's oriented bounding box (axes from the area-weighted face normals) and the box's centre line.",
     example: "<axis xyz=\"0.02 0.999 0\"/> on a wheel whose face normal is y",
     fix: "`articheck snap model.urdf -o snapped.urdf` sets the axis (and a continuous rotation's pivot) from the geometry.",
 };

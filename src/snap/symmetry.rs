@@ -4,10 +4,11 @@
 //!
 //! A line is a symmetry axis when the part's surface samples, rotated about it,
 //! land back on the surface: k-fold for a rotation by 2π/k (k = 2..=8), continuous
-//! when two unrelated angles (1 and 2.2 rad) both do. Only lines through the surface
-//! centroid along a principal axis are tried: every rotational symmetry of order 2
-//! or more keeps the centroid and is a principal axis, so no symmetric part is
-//! missed that way.
+//! when two unrelated angles (1 and 2.2 rad) both do. Only the line through the
+//! surface centroid along the box axis nearest the declared one is tried: a
+//! rotational symmetry keeps the centroid, and its axis is an eigenvector of every
+//! tensor it preserves (the normal scatter the box is built from included), so a
+//! symmetric part is found unless its scatter is isotropic about that axis.
 
 use super::part::Surface;
 use crate::mesh::TriMesh;
