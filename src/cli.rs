@@ -249,9 +249,9 @@ pub struct SnapArgs {
     /// the mean of the normals facing X,Y,Z instead of the view-free scatter.
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_point)]
     pub view: Option<[f32; 3]>,
-    /// Sweep before and after, and print each snapped joint's first contacts.
+    /// Skip the sweep before and after that drops snaps making a contact come earlier.
     #[arg(long)]
-    pub sweep: bool,
+    pub no_verify: bool,
     #[arg(long = "package", value_parser = parse_package)]
     pub packages: Vec<(String, PathBuf)>,
 }
@@ -708,8 +708,19 @@ fn calibrate(args: CalibrateArgs) -> i32 {
     let mut text = text;
     if args.snap {
         let asset = crate::model::Asset::from_bytes(&args.urdf, text.as_bytes(), &load);
-        match crate::snap::snap_asset(&asset, &crate::snap::SnapOptions::default()) {
-            Ok((snapped, edits, _)) => {
+        let snapped = crate::snap::verify::snap_verified(
+            &asset,
+            &load,
+            &crate::snap::SnapOptions::default(),
+            &crate::sweep::SweepOptions {
+                tolerance: args.tolerance,
+                step: args.step,
+                skip_adjacent: args.skip_adjacent,
+                ..Default::default()
+            },
+        );
+        match snapped.map(|v| (v.text, v.edits)) {
+            Ok((snapped, edits)) => {
                 for e in &edits {
                     println!("{}", crate::snap::write::describe(e));
                 }
@@ -786,42 +797,41 @@ fn snap(args: SnapArgs) -> i32 {
         ..Default::default()
     };
     let t0 = std::time::Instant::now();
-    let (patched, edits, alignments) = match crate::snap::snap_asset(&asset, &options) {
-        Ok(r) => r,
+    let sweep_options = crate::sweep::SweepOptions::default();
+    let result = if args.no_verify {
+        crate::snap::snap_asset(&asset, &options).map(|(text, edits, alignments)| {
+            crate::snap::verify::Verified {
+                text,
+                edits,
+                alignments,
+                verdicts: Vec::new(),
+            }
+        })
+    } else {
+        let load = LoadOptions {
+            packages: PackageMap::from_env(args.packages.clone()),
+            ..Default::default()
+        };
+        crate::snap::verify::snap_verified(&asset, &load, &options, &sweep_options)
+    };
+    let v = match result {
+        Ok(v) => v,
         Err(e) => {
             eprintln!("articheck: {}: {e}", args.urdf.display());
             return EXIT_FAIL;
         }
     };
     let elapsed = t0.elapsed().as_secs_f64() * 1e3;
-    for a in &alignments {
+    for a in &v.alignments {
         println!("{}", crate::snap::describe_alignment(a));
     }
-    for e in &edits {
+    for verdict in &v.verdicts {
+        println!("{}", crate::snap::verify::describe(verdict));
+    }
+    for e in &v.edits {
         println!("{}", crate::snap::write::describe(e));
     }
-    if args.sweep && !edits.is_empty() {
-        let load = LoadOptions {
-            packages: PackageMap::from_env(args.packages.clone()),
-            ..Default::default()
-        };
-        let after = crate::model::Asset::from_bytes(&args.urdf, patched.as_bytes(), &load);
-        let options = crate::sweep::SweepOptions::default();
-        let before = crate::sweep::sweep_asset(&asset, &options);
-        let after = crate::sweep::sweep_asset(&after, &options);
-        for e in &edits {
-            let find = |r: &Option<crate::sweep::SweepReport>| {
-                r.as_ref()
-                    .and_then(|r| r.sweeps.iter().find(|s| s.joint == e.joint).cloned())
-            };
-            println!(
-                "joint `{}`: {} -> {}",
-                e.joint,
-                crate::snap::describe_contacts(find(&before).as_ref()),
-                crate::snap::describe_contacts(find(&after).as_ref())
-            );
-        }
-    }
+    let (patched, edits) = (v.text, v.edits);
     if let Err(e) = crate::fsutil::write_atomic(&out, patched.as_bytes()) {
         eprintln!("articheck: cannot write {}: {e}", out.display());
         return EXIT_USAGE;

@@ -17,12 +17,16 @@
 //! 3. each edge proposes its line (RANSAC with every hypothesis tried); a line
 //!    collects the pieces within 0.2 % of the part size of it and within 5° of its
 //!    direction, each weighted by its length times its closeness to the parent
-//!    (1 touching, 0 at the band's edge); the best line is refitted to its pieces by
-//!    total least squares.
+//!    (1 touching, 0 at the band's edge);
+//! 4. of the lines scoring at least half the best, the one nearest the declared
+//!    pivot is the hinge (a door inside its frame touches it along both corners of
+//!    its hinge side; a snap corrects a small error, so the declared pivot picks
+//!    the corner), refitted to its pieces by total least squares.
 //!
-//! No piece, or a best line shorter than 10 % of the part size: `none` (a floating
-//! part, no parent geometry near the pivot). A second line, not collinear with the
-//! best, scoring 90 % of it or more: `ambiguous`. Either way the joint is left alone.
+//! No piece, or a hinge line shorter than 10 % of the part size: `none` (a floating
+//! part, no parent geometry near the pivot). Another line, not collinear with it,
+//! scoring 90 % of it or more and about as near the pivot (within half a band):
+//! `ambiguous`. Either way the joint is left alone.
 
 use super::eigen::symmetric_eigen;
 use super::part::Surface;
@@ -38,6 +42,7 @@ pub const INLIER_WIDTH: f64 = 2e-3;
 pub const INLIER_ANGLE_DEG: f64 = 5.0;
 pub const MIN_LENGTH: f64 = 0.1;
 pub const AMBIGUOUS_RATIO: f64 = 0.9;
+pub const GOOD_RATIO: f64 = 0.5;
 
 #[derive(Clone, Copy, Debug)]
 pub enum Hinge {
@@ -100,15 +105,34 @@ pub fn hinge_line(
         }
     }
     scored.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let (best, bp, bu, ids) = scored.swap_remove(0);
-    let length: f64 = ids.iter().map(|&i| pieces[i].length).sum();
-    if length < MIN_LENGTH * size || best <= 0.0 {
+    let best = scored[0].0;
+    if best <= 0.0 {
         return Hinge::None;
     }
-    let rival = scored.iter().find(|(s, p, u, _)| {
+    // A snap corrects a small error: of the lines that fit well, the one nearest the
+    // declared pivot (a door in its frame touches it along both corners of its hinge
+    // side; the declared pivot says which one is the hinge).
+    let off = |p: DVec3, u: DVec3| {
+        let d = pivot - p;
+        (d - u * d.dot(u)).length()
+    };
+    let good: Vec<&(f64, DVec3, DVec3, Vec<usize>)> =
+        scored.iter().filter(|c| c.0 >= GOOD_RATIO * best).collect();
+    let chosen = good
+        .iter()
+        .min_by(|a, b| off(a.1, a.2).total_cmp(&off(b.1, b.2)))
+        .copied()
+        .unwrap_or(&scored[0]);
+    let (score, bp, bu, ids) = (chosen.0, chosen.1, chosen.2, &chosen.3);
+    let length: f64 = ids.iter().map(|&i| pieces[i].length).sum();
+    if length < MIN_LENGTH * size {
+        return Hinge::None;
+    }
+    // Another line as good and about as near the pivot: no single answer.
+    let rival = good.iter().find(|(s, p, u, _)| {
         let d = *p - bp;
         let apart = (d - bu * d.dot(bu)).length() > width || u.dot(bu).abs() < cos_in;
-        apart && *s >= AMBIGUOUS_RATIO * best
+        apart && *s >= AMBIGUOUS_RATIO * score && off(*p, *u) <= off(bp, bu) + 0.5 * band
     });
     if rival.is_some() {
         return Hinge::Ambiguous;

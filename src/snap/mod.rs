@@ -19,6 +19,7 @@ pub mod obb;
 pub mod part;
 pub mod rules;
 pub mod symmetry;
+pub mod verify;
 pub mod write;
 
 use crate::model::Asset;
@@ -29,6 +30,9 @@ use serde::Serialize;
 
 /// A suggestion further than this from the declared axis is not a snap of it.
 pub const MAX_SNAP_DEG: f64 = 15.0;
+/// A continuous rotation's box centre line (no symmetry) further than this fraction
+/// of the part size from the declared pivot is not a correction of it.
+pub const MAX_BOX_PIVOT_MOVE: f64 = 0.02;
 
 #[derive(Clone, Debug)]
 pub struct SnapOptions {
@@ -188,7 +192,7 @@ fn align_joint(
                     boundary::Hinge::Ambiguous => Found::ambiguous(),
                 }
             }
-            Class::Continuous | Class::Translation => box_or_symmetry(&part, axis, class),
+            Class::Continuous | Class::Translation => box_or_symmetry(&part, pivot, axis, class),
         };
     }
     // A reference far from the declared axis is another axis, not a correction.
@@ -274,7 +278,7 @@ impl Found {
 /// Translations and continuous rotations: a symmetry axis when the part has one
 /// (rotations only), else the OBB face normal nearest the declared axis when the
 /// box is well defined about it.
-fn box_or_symmetry(part: &part::Part, axis: DVec3, class: Class) -> Found {
+fn box_or_symmetry(part: &part::Part, pivot: DVec3, axis: DVec3, class: Class) -> Found {
     let Some(obb) = obb::Obb::of(&part.moving) else {
         return Found::nothing();
     };
@@ -282,14 +286,27 @@ fn box_or_symmetry(part: &part::Part, axis: DVec3, class: Class) -> Found {
     if class == Class::Continuous {
         let surface = part::Surface::new(&part.moving);
         if let Some(s) = symmetry::about(&part.moving, &surface, part.size, obb.centroid, a) {
+            // A declared line that is itself a symmetry axis needs no correction (a
+            // knob with a pointer has its centroid a little off its axis).
+            if let Some(d) = symmetry::about(&part.moving, &surface, part.size, pivot, axis) {
+                return Found::line(Rule::Symmetry, pivot, axis, Some(d.order.label()));
+            }
             return Found::line(Rule::Symmetry, s.point, s.axis, Some(s.order.label()));
         }
     }
-    if obb.is_distinct(k) {
-        Found::line(Rule::Obb, obb.centre, a, None)
-    } else {
-        Found::ambiguous()
+    if !obb.is_distinct(k) {
+        return Found::ambiguous();
     }
+    // The box's centre line is the paper's pivot, and wrong for a part turning about
+    // one end (a pendulum arm, a stapler's top): without a symmetry to confirm it, a
+    // centre line far from the declared pivot is another answer, not a correction.
+    if class == Class::Continuous {
+        let d = pivot - obb.centre;
+        if (d - a * d.dot(a)).length() > MAX_BOX_PIVOT_MOVE * part.size {
+            return Found::ambiguous();
+        }
+    }
+    Found::line(Rule::Obb, obb.centre, a, None)
 }
 
 /// Snaps `asset` (its own URDF text): the new text, the joints rewritten and every
@@ -330,20 +347,4 @@ pub fn describe_alignment(a: &Alignment) -> String {
         _ => "no geometric reference: left as written".to_string(),
     };
     format!("joint `{}`: {class}{normal}; {found}", a.joint)
-}
-
-/// A sweep's first contacts in both directions, for before/after lines.
-pub fn describe_contacts(s: Option<&crate::sweep::JointSweep>) -> String {
-    let Some(s) = s else {
-        return "not swept".to_string();
-    };
-    let side = |c: &Option<crate::sweep::Contact>| match c {
-        Some(c) => format!("{:.6}", c.q),
-        None => "none".to_string(),
-    };
-    format!(
-        "first contact upper {} / lower {}",
-        side(&s.first_contact.upper),
-        side(&s.first_contact.lower)
-    )
 }

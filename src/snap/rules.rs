@@ -31,8 +31,8 @@ pub static CONTINUOUS_DOOR_LIKE: Rule = Rule {
     code: "A003",
     name: "continuous-door-like",
     severity: Severity::Warning,
-    summary: "A joint is declared continuous, but the moving part is door-like: its representative normal is 30° or more from the axis.",
-    why: "Sketch2Arti's rule: a part turning about its own face normal (a wheel, a knob) can turn for ever; a panel turning about a line in its plane (a door, a lid) sweeps through what is around it. A continuous door has no limits to stop it, so simulation lets it pass through its cabinet.",
+    summary: "A joint is declared continuous, but the moving part is door-like (its representative normal is 30° or more from the axis) and the sweep finds it colliding within a turn.",
+    why: "Sketch2Arti's rule: a part turning about its own face normal (a wheel, a knob) can turn for ever; a panel turning about a line in its plane (a door, a lid) sweeps through what is around it. A continuous door has no limits to stop it, so simulation lets it pass through its cabinet. The shape alone does not decide it (a gooseneck spout or a robot forearm is door-like by the rule and turns freely), so the rule fires only when the sweep also finds a contact.",
     example: "<joint name=\"lid\" type=\"continuous\"> on a box lid",
     fix: "Declare it revolute with limits: `articheck calibrate --limit-continuous model.urdf -o fixed.urdf` does it with limits at the first contacts.",
 };
@@ -101,6 +101,9 @@ pub fn diagnostics(
             });
         };
         let angle = a.normal_angle_deg.unwrap_or(f64::NAN);
+        // The shape alone is a weak cue (a gooseneck spout or a robot's forearm is
+        // "door-like" and turns freely): only a contact found by the sweep makes it a
+        // finding.
         if a.declared_type == JointType::Continuous && a.class == Class::Limited {
             let contact = sweep
                 .and_then(|s| s.sweeps.iter().find(|s| s.joint == a.joint))
@@ -111,19 +114,20 @@ pub fn diagnostics(
                         .map(|c| (c.q - s.reference).abs())
                         .min_by(f64::total_cmp)
                 });
-            let collides = contact
-                .map(|q| format!(" and collides after {q:.2} rad"))
-                .unwrap_or_default();
-            push(
-                &CONTINUOUS_DOOR_LIKE,
-                format!(
-                    "joint `{}` is declared continuous, but the part is door-like (its representative normal is {angle:.1}° from the axis){collides}",
-                    a.joint
-                ),
-                Some(
-                    "make it revolute with limits: `articheck calibrate --limit-continuous`".into(),
-                ),
-            );
+            if let Some(q) = contact {
+                let collides = format!(" and collides after {q:.2} rad");
+                push(
+                    &CONTINUOUS_DOOR_LIKE,
+                    format!(
+                        "joint `{}` is declared continuous, but the part is door-like (its representative normal is {angle:.1}° from the axis){collides}",
+                        a.joint
+                    ),
+                    Some(
+                        "make it revolute with limits: `articheck calibrate --limit-continuous`"
+                            .into(),
+                    ),
+                );
+            }
         }
         if a.declared_type == JointType::Revolute
             && a.class == Class::Continuous
