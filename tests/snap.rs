@@ -100,6 +100,9 @@ fn alignment<'a>(all: &'a [Alignment], joint: &str) -> &'a Alignment {
     all.iter().find(|a| a.joint == joint).unwrap()
 }
 
+/// Class, axis error before and after, pivot-line error before and after.
+type Row = (String, f64, f64, Option<f64>, Option<f64>);
+
 #[test]
 fn snap_recovers_every_perturbed_hinge_and_the_ablation_shows_it() {
     let mut rows = Vec::new();
@@ -167,7 +170,7 @@ fn snap_recovers_every_perturbed_hinge_and_the_ablation_shows_it() {
         }
     }
     // The ablation (Sketch2Arti, "Geometric snapping"): errors without and with it.
-    let mean = |f: &dyn Fn(&(String, f64, f64, Option<f64>, Option<f64>)) -> Option<f64>| {
+    let mean = |f: &dyn Fn(&Row) -> Option<f64>| {
         let v: Vec<f64> = rows.iter().filter_map(f).collect();
         (
             v.iter().sum::<f64>() / v.len() as f64,
