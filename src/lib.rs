@@ -10,6 +10,7 @@ pub mod checks;
 pub mod cli;
 pub mod compare;
 pub mod diagnostic;
+pub mod eigen;
 pub mod export;
 pub mod fsutil;
 pub mod fxhash;

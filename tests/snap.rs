@@ -20,6 +20,17 @@ fn reparse(path: &Path, text: &str) -> Asset {
     Asset::from_bytes(path, text.as_bytes(), &LoadOptions::default())
 }
 
+/// `snap`'s own path: snapped, then verified by sweeping before and after.
+fn verified(asset: &Asset) -> snap::verify::Verified {
+    snap::verify::snap_verified(
+        asset,
+        &LoadOptions::default(),
+        &SnapOptions::default(),
+        &Default::default(),
+    )
+    .unwrap()
+}
+
 fn truth(urdf: &Path) -> serde_json::Value {
     let t = std::fs::read_to_string(urdf.with_file_name("truth.json")).unwrap();
     serde_json::from_str::<serde_json::Value>(&t).unwrap()["hinged"].clone()
@@ -117,13 +128,7 @@ fn snap_recovers_every_perturbed_hinge_and_the_ablation_shows_it() {
             assert!((1.0..=10.0).contains(&tilt) && (0.002..=0.02).contains(&offset));
             let asset = load(urdf);
             // The command's own path: snapped, then verified by sweeping before and after.
-            let v = snap::verify::snap_verified(
-                &asset,
-                &LoadOptions::default(),
-                &SnapOptions::default(),
-                &Default::default(),
-            )
-            .unwrap();
+            let v = verified(&asset);
             assert!(
                 v.verdicts.iter().all(|v| v.kept),
                 "{}: {:?}",
@@ -439,13 +444,7 @@ fn snap_then_check_gives_no_new_error_on_any_shared_asset() {
         let (text, edits, _) = snap::snap_asset(&asset, &SnapOptions::default()).unwrap();
         let ms = t0.elapsed().as_secs_f64() * 1e3;
         let t1 = std::time::Instant::now();
-        let v = snap::verify::snap_verified(
-            &asset,
-            &LoadOptions::default(),
-            &SnapOptions::default(),
-            &Default::default(),
-        )
-        .unwrap();
+        let v = verified(&asset);
         let verified_ms = t1.elapsed().as_secs_f64() * 1e3;
         eprintln!(
             "snap {}: {} joint(s) proposed in {ms:.1} ms, {} kept after the sweeps ({verified_ms:.0} ms)",

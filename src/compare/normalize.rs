@@ -238,52 +238,11 @@ pub fn horn_fit(pairs: &[(DVec3, DVec3)]) -> (DQuat, DVec3) {
     (rotation, cd - rotation * cs)
 }
 
-/// Eigenvector of the largest eigenvalue of a symmetric 4×4 matrix, by cyclic Jacobi
-/// rotations (unconditionally convergent for symmetric matrices, a few sweeps at 4×4).
-fn top_eigenvector(mut a: [[f64; 4]; 4]) -> [f64; 4] {
-    let mut v = [[0.0; 4]; 4];
-    for (i, row) in v.iter_mut().enumerate() {
-        row[i] = 1.0;
-    }
-    for _ in 0..64 {
-        let off: f64 = (0..4)
-            .flat_map(|i| (0..4).filter(move |&j| j != i).map(move |j| (i, j)))
-            .map(|(i, j)| a[i][j] * a[i][j])
-            .sum();
-        let diag: f64 = (0..4).map(|i| a[i][i] * a[i][i]).sum();
-        if off <= 1e-30 * diag.max(f64::MIN_POSITIVE) {
-            break;
-        }
-        for p in 0..3 {
-            for q in p + 1..4 {
-                if a[p][q] == 0.0 {
-                    continue;
-                }
-                let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
-                // The smaller root of t² + 2θt − 1 = 0 (rotation angle ≤ π/4); signum(0) = 1.
-                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-                let c = 1.0 / (t * t + 1.0).sqrt();
-                let s = t * c;
-                for row in a.iter_mut() {
-                    let (akp, akq) = (row[p], row[q]);
-                    row[p] = c * akp - s * akq;
-                    row[q] = s * akp + c * akq;
-                }
-                let (row_p, row_q) = (a[p], a[q]);
-                for k in 0..4 {
-                    a[p][k] = c * row_p[k] - s * row_q[k];
-                    a[q][k] = s * row_p[k] + c * row_q[k];
-                }
-                for row in v.iter_mut() {
-                    let (vp, vq) = (row[p], row[q]);
-                    row[p] = c * vp - s * vq;
-                    row[q] = s * vp + c * vq;
-                }
-            }
-        }
-    }
+/// Eigenvector of the largest eigenvalue of a symmetric 4×4 matrix.
+fn top_eigenvector(a: [[f64; 4]; 4]) -> [f64; 4] {
+    let (values, v) = crate::eigen::jacobi(a);
     let top = (0..4)
-        .max_by(|&i, &j| a[i][i].total_cmp(&a[j][j]))
+        .max_by(|&i, &j| values[i].total_cmp(&values[j]))
         .unwrap_or(0);
     [v[0][top], v[1][top], v[2][top], v[3][top]]
 }

@@ -102,6 +102,19 @@ fn start_tag_end(text: &str, start: usize) -> Option<usize> {
     None
 }
 
+/// The document `text`, or why it cannot be edited.
+pub fn parse(text: &str) -> Result<roxmltree::Document<'_>, PatchError> {
+    roxmltree::Document::parse(text).map_err(|e| PatchError(format!("cannot parse the URDF: {e}")))
+}
+
+/// The top-level `<joint>` named `name`, or an error saying it is missing.
+pub fn joint<'a, 'i>(
+    doc: &'a roxmltree::Document<'i>,
+    name: &str,
+) -> Result<roxmltree::Node<'a, 'i>, PatchError> {
+    find_joint(doc, name).ok_or_else(|| PatchError(format!("joint `{name}` not found")))
+}
+
 /// The top-level `<joint>` named `name`.
 pub fn find_joint<'a, 'i>(
     doc: &'a roxmltree::Document<'i>,

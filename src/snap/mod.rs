@@ -321,22 +321,24 @@ pub fn snap_asset(
     Ok((text, edits, alignments))
 }
 
-/// One line per joint for people: the class, the rule and the offsets.
-pub fn describe_alignment(a: &Alignment) -> String {
-    let class = serde_json::to_value(a.class)
+/// The JSON name of a unit enum variant (`limited`, `hinge-boundary`).
+fn label(v: impl Serialize) -> String {
+    serde_json::to_value(v)
         .ok()
         .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_default();
+        .unwrap_or_default()
+}
+
+/// One line per joint for people: the class, the rule and the offsets.
+pub fn describe_alignment(a: &Alignment) -> String {
+    let class = label(a.class);
     let normal = a
         .normal_angle_deg
         .map(|n| format!(" (normal {n:.1}° from the axis)"))
         .unwrap_or_default();
     let found = match (a.boundary, a.axis_off_deg) {
         (Boundary::Found, Some(axis)) => {
-            let rule = serde_json::to_value(a.rule)
-                .ok()
-                .and_then(|v| v.as_str().map(str::to_string))
-                .unwrap_or_default();
+            let rule = label(a.rule);
             let pivot = a
                 .pivot_off
                 .map(|p| format!(", pivot {p:.6} off"))

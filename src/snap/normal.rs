@@ -34,21 +34,12 @@ pub enum Class {
 pub fn representative_normal(mesh: &TriMesh, view: Option<DVec3>) -> Option<DVec3> {
     let mut scatter = DMat3::ZERO;
     let mut facing = DVec3::ZERO;
-    for t in &mesh.triangles {
-        let [a, b, c] = t.map(|i| mesh.vertices[i as usize].as_dvec3());
-        let cross = (b - a).cross(c - a);
-        let twice_area = cross.length();
-        if !(twice_area.is_finite() && twice_area > 0.0) {
-            continue;
-        }
-        let n = cross / twice_area;
-        let area = 0.5 * twice_area;
+    for f in super::part::facets(mesh) {
+        let n = f.normal;
         match view {
-            Some(v) if n.dot(v) > 0.0 => facing += area * n,
+            Some(v) if n.dot(v) > 0.0 => facing += f.area * n,
             Some(_) => {}
-            None => {
-                scatter += DMat3::from_cols(n * n.x, n * n.y, n * n.z) * area;
-            }
+            None => scatter += DMat3::from_cols(n * n.x, n * n.y, n * n.z) * f.area,
         }
     }
     match view {

@@ -14,6 +14,7 @@
 //! takes over. The area-weighted surface centroid is kept for the symmetry rule.
 
 use super::eigen::symmetric_eigen;
+use super::part::facets;
 use crate::mesh::TriMesh;
 use glam::{DMat3, DVec3};
 
@@ -40,17 +41,10 @@ pub struct Obb {
 impl Obb {
     pub fn of(mesh: &TriMesh) -> Option<Obb> {
         let (mut area, mut first, mut scatter) = (0.0, DVec3::ZERO, DMat3::ZERO);
-        for t in &mesh.triangles {
-            let [a, b, c] = t.map(|i| mesh.vertices[i as usize].as_dvec3());
-            let cross = (b - a).cross(c - a);
-            let w = 0.5 * cross.length();
-            if !(w.is_finite() && w > 0.0) {
-                continue;
-            }
-            let n = cross / (2.0 * w);
-            area += w;
-            first += w * (a + b + c) / 3.0;
-            scatter += outer(n) * w;
+        for f in facets(mesh) {
+            area += f.area;
+            first += f.area * f.centroid;
+            scatter += outer(f.normal) * f.area;
         }
         if area <= 0.0 {
             return None;
@@ -70,17 +64,10 @@ impl Obb {
         let mid = (lo + hi) * 0.5;
         let mut facing = [0.0; 3];
         let cos_facing = FACING_DEG.to_radians().cos();
-        for t in &mesh.triangles {
-            let [a, b, c] = t.map(|i| mesh.vertices[i as usize].as_dvec3());
-            let cross = (b - a).cross(c - a);
-            let w = 0.5 * cross.length();
-            if !(w.is_finite() && w > 0.0) {
-                continue;
-            }
-            let n = cross / (2.0 * w);
-            for k in 0..3 {
-                if n.dot(axes[k]).abs() >= cos_facing {
-                    facing[k] += w / area;
+        for f in facets(mesh) {
+            for (share, axis) in facing.iter_mut().zip(axes) {
+                if f.normal.dot(axis).abs() >= cos_facing {
+                    *share += f.area / area;
                 }
             }
         }

@@ -114,16 +114,24 @@ impl Surface {
     }
 }
 
-/// Area-weighted centroid of the surface.
-pub fn centroid(mesh: &TriMesh) -> Option<DVec3> {
-    let (mut sum, mut area) = (DVec3::ZERO, 0.0);
-    for t in &mesh.triangles {
+/// One triangle with area: its area, unit normal and centroid.
+#[derive(Clone, Copy, Debug)]
+pub struct Facet {
+    pub area: f64,
+    pub normal: DVec3,
+    pub centroid: DVec3,
+}
+
+/// The triangles of `mesh` that have a finite, non-zero area.
+pub fn facets(mesh: &TriMesh) -> impl Iterator<Item = Facet> + '_ {
+    mesh.triangles.iter().filter_map(|t| {
         let [a, b, c] = t.map(|i| mesh.vertices[i as usize].as_dvec3());
-        let w = 0.5 * (b - a).cross(c - a).length();
-        if w.is_finite() {
-            sum += w * (a + b + c) / 3.0;
-            area += w;
-        }
-    }
-    (area > 0.0).then(|| sum / area)
+        let cross = (b - a).cross(c - a);
+        let twice = cross.length();
+        (twice.is_finite() && twice > 0.0).then(|| Facet {
+            area: 0.5 * twice,
+            normal: cross / twice,
+            centroid: (a + b + c) / 3.0,
+        })
+    })
 }

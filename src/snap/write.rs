@@ -74,8 +74,7 @@ pub fn patch(text: &str, edits: &[SnapEdit]) -> Result<String, PatchError> {
     if edits.is_empty() {
         return Ok(text.to_string());
     }
-    let doc = roxmltree::Document::parse(text)
-        .map_err(|e| PatchError(format!("cannot parse the URDF: {e}")))?;
+    let doc = edit::parse(text)?;
     let root = doc.root_element();
     let shift: HashMap<&str, DVec3> = edits.iter().map(|e| (e.child.as_str(), e.delta)).collect();
     let snapped: HashMap<&str, &SnapEdit> = edits.iter().map(|e| (e.joint.as_str(), e)).collect();

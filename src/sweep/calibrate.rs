@@ -69,12 +69,10 @@ use crate::model::edit::{self, Splices, format_value};
 
 /// Applies `edits` to the URDF `text`, touching only the attribute values.
 pub fn patch(text: &str, edits: &[LimitEdit]) -> Result<String, PatchError> {
-    let doc = roxmltree::Document::parse(text)
-        .map_err(|e| PatchError(format!("cannot parse the URDF: {e}")))?;
+    let doc = edit::parse(text)?;
     let mut splices = Splices::default();
     for e in edits {
-        let joint = edit::find_joint(&doc, &e.joint)
-            .ok_or_else(|| PatchError(format!("joint `{}` not found", e.joint)))?;
+        let joint = edit::joint(&doc, &e.joint)?;
         let limit = edit::child(joint, "limit")
             .ok_or_else(|| PatchError(format!("joint `{}` has no <limit>", e.joint)))?;
         splices.set_attribute(limit, e.bound, &format_value(e.new));

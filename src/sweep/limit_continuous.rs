@@ -55,12 +55,10 @@ pub fn plan(report: &SweepReport, margin: Option<f64>) -> Vec<ContinuousEdit> {
 
 /// Applies `edits`: `type="revolute"` and the limits, nothing else.
 pub fn patch(text: &str, edits: &[ContinuousEdit]) -> Result<String, PatchError> {
-    let doc = roxmltree::Document::parse(text)
-        .map_err(|e| PatchError(format!("cannot parse the URDF: {e}")))?;
+    let doc = edit::parse(text)?;
     let mut splices = Splices::default();
     for e in edits {
-        let joint = edit::find_joint(&doc, &e.joint)
-            .ok_or_else(|| PatchError(format!("joint `{}` not found", e.joint)))?;
+        let joint = edit::joint(&doc, &e.joint)?;
         splices.set_attribute(joint, "type", "revolute");
         let (lower, upper) = (format_value(e.lower), format_value(e.upper));
         match edit::child(joint, "limit") {
