@@ -800,6 +800,10 @@ fn blank_ms(line: &str) -> String {
                     .parse::<f64>()
                     .is_ok())
         {
+            // Right-aligned figures are padded to their width: drop the padding too.
+            while out.last().is_some_and(|p: &String| p.is_empty()) {
+                out.pop();
+            }
             let prefix = if w.starts_with('(') { "(" } else { "" };
             let suffix = if w.ends_with("ms") { "Nms" } else { "N" };
             out.push(format!("{prefix}{suffix}"));
