@@ -12,6 +12,7 @@ pub mod calibrate;
 pub mod clearance;
 pub mod depth;
 pub mod exact;
+pub mod limit_continuous;
 pub mod rest;
 pub mod rules;
 pub mod speed;
