@@ -20,4 +20,5 @@ pub mod render;
 pub mod report;
 pub mod rules;
 pub mod scenario;
+pub mod sim;
 pub mod sweep;
