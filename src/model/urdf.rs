@@ -168,6 +168,15 @@ pub struct Joint {
     pub axis_span: Option<Span>,
     pub limit: Option<Limit>,
     pub mimic: Option<Mimic>,
+    /// `<dynamics damping friction>` (viscous, N·m·s/rad or N·s/m; dry, N·m or N);
+    /// URDF's default 0 for a missing attribute.
+    pub dynamics: Option<Dynamics>,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Dynamics {
+    pub damping: f64,
+    pub friction: f64,
 }
 
 impl Joint {
@@ -769,6 +778,14 @@ impl Reader {
                 offset: self.number(&m, "mimic", "offset", &subject).unwrap_or(0.0),
             })
         });
+        let dynamics = child(node, "dynamics").map(|d| Dynamics {
+            damping: self
+                .number(&d, "dynamics", "damping", &subject)
+                .unwrap_or(0.0),
+            friction: self
+                .number(&d, "dynamics", "friction", &subject)
+                .unwrap_or(0.0),
+        });
         Joint {
             name,
             span: span(&node),
@@ -780,6 +797,7 @@ impl Reader {
             axis_span: axis_node.map(|a| span(&a)),
             limit,
             mimic,
+            dynamics,
         }
     }
 }

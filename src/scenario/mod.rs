@@ -4,6 +4,7 @@ pub mod broken;
 pub mod builder;
 pub mod cabinet;
 pub mod contact;
+pub mod dynamics;
 pub mod mechanisms;
 
 use std::path::{Path, PathBuf};
@@ -25,6 +26,10 @@ pub static KINDS: &[Kind] = &[
     Kind {
         name: "broken",
         summary: "one deliberately broken URDF per diagnostic code, plus hostile inputs",
+    },
+    Kind {
+        name: "dynamics",
+        summary: "pendulum, incline, two-link arm, mass-property solids, open shell, overlapping pair (simulate)",
     },
     Kind {
         name: "all",
@@ -59,6 +64,7 @@ pub fn generate(kind: &str, out: &Path, seed: u64) -> Result<Vec<PathBuf>, Strin
             Ok(v)
         }
         "broken" => broken::write_all(&out.join("broken")).map_err(io),
+        "dynamics" => dynamics::write_all(out).map_err(io),
         "defaults" | "all" => {
             let mut v = Vec::new();
             let kinds: &[&str] = if kind == "all" {

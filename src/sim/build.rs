@@ -1,0 +1,494 @@
+//! The asset as a rapier multibody: one rigid body per group of links welded by fixed
+//! joints, a reduced-coordinate joint per revolute/prismatic/continuous joint, convex
+//! hulls as colliders.
+//!
+//! Choices a simulator user needs to know, because they change what the dynamics see:
+//! * Fixed joints are welded: the child's mass and colliders join its parent's body
+//!   (MuJoCo and PyBullet do the same with fixed links).
+//! * Colliders are the convex hull of each collision element, not a convex
+//!   decomposition: VHACD on a 1M-triangle cabinet takes minutes. The fit (solid volume
+//!   over hull volume, when the element is closed) says how much space the hull adds.
+//! * Links with no mass at all get 1e-6 of the asset's mass (at least 1 g), because a
+//!   massless body in a reduced-coordinate chain makes the mass matrix singular.
+//! * rapier gives every angular DoF a default damping of 0.1; it is replaced by the
+//!   URDF's `<dynamics damping>` (0 when absent), so an undamped pendulum stays undamped.
+
+use super::inertial::LinkMass;
+use super::mass::MassProperties;
+use crate::model::urdf::{GeometryRole, JointType};
+use crate::model::{Asset, Kinematics};
+use glam::{DAffine3, DQuat, DVec3, Mat3, Quat, Vec3};
+use rapier3d::prelude::*;
+use serde::Serialize;
+use std::collections::HashMap;
+
+#[derive(Clone, Debug)]
+pub struct BuildOptions {
+    /// Leave the root free (a floating base) instead of fixed to the world.
+    pub floating: bool,
+    /// Let links joined by a joint collide (simulators turn these pairs off by default).
+    pub all_pairs: bool,
+    /// Natural frequency (Hz) and damping ratio of the holding position motors.
+    pub motor_hz: f64,
+    pub motor_damping_ratio: f64,
+}
+
+impl Default for BuildOptions {
+    fn default() -> BuildOptions {
+        BuildOptions {
+            floating: false,
+            all_pairs: false,
+            motor_hz: 10.0,
+            motor_damping_ratio: 1.0,
+        }
+    }
+}
+
+/// How well a link's hull colliders fit its geometry.
+#[derive(Clone, Debug, Serialize)]
+pub struct ColliderFit {
+    pub link: String,
+    pub colliders: usize,
+    /// `convex-hull` (one per collision element).
+    pub method: &'static str,
+    /// Solid volume / hull volume over the link's closed elements (1 for convex
+    /// parts; 0.5 means the simulator sees twice the volume); null when no element
+    /// is closed.
+    pub volume_ratio: Option<f64>,
+}
+
+pub struct SimJoint {
+    pub joint: usize,
+    pub name: String,
+    pub handle: MultibodyJointHandle,
+    pub rotational: bool,
+    pub axis: JointAxis,
+    /// Index into the joint's spatial coordinates (3: angle about x; 0: travel along x).
+    pub coord: usize,
+    pub reference: f64,
+    pub limits: Option<(f64, f64)>,
+    pub effort: Option<f64>,
+    pub velocity: Option<f64>,
+    /// Follows another joint through a rapier DoF coupling (mimic).
+    pub follower: bool,
+}
+
+pub struct SimBody {
+    pub handle: RigidBodyHandle,
+    /// The link whose frame is the body frame; welded links ride along.
+    pub link: usize,
+    pub links: Vec<usize>,
+    pub mass: f64,
+}
+
+pub struct SimModel {
+    pub world: PhysicsWorld,
+    pub bodies: Vec<SimBody>,
+    /// Per URDF joint index; `None` for fixed (welded) and unsupported joints.
+    pub joints: Vec<Option<SimJoint>>,
+    pub collider_body: HashMap<ColliderHandle, usize>,
+    /// The link whose geometry a collider is.
+    pub collider_link: HashMap<ColliderHandle, usize>,
+    pub fits: Vec<ColliderFit>,
+    /// Joints that could not become multibody joints (floating, planar, zero axis), welded.
+    pub welded_unsupported: Vec<String>,
+    pub link_names: Vec<String>,
+    /// Bounding-box diagonal of the asset at the reference pose (m).
+    pub diagonal: f64,
+    pub gravity: f64,
+}
+
+/// Builds the multibody with every joint at `q` (per joint index, followers resolved).
+pub fn build(
+    asset: &Asset,
+    kin: &Kinematics,
+    masses: &[LinkMass],
+    q: &[f64],
+    options: &BuildOptions,
+) -> SimModel {
+    let robot = asset
+        .robot
+        .as_ref()
+        .expect("a kinematic tree implies a robot");
+    let poses = kin.link_poses(q);
+    let n = kin.link_names.len();
+    // carrier[l] = (body index, pose of link l in that body's frame).
+    let mut carrier: Vec<Option<(usize, DAffine3)>> = vec![None; n];
+    let mut body_links: Vec<usize> = Vec::new();
+    let mut welded_unsupported = Vec::new();
+    for &r in &kin.roots {
+        carrier[r] = Some((body_links.len(), DAffine3::IDENTITY));
+        body_links.push(r);
+    }
+    for &ji in &kin.order {
+        let Some(j) = &kin.joints[ji] else { continue };
+        let Some((pb, pp)) = carrier[j.parent] else {
+            continue;
+        };
+        let movable = j.kind.is_single_dof() && j.axis.is_some();
+        if movable {
+            carrier[j.child] = Some((body_links.len(), DAffine3::IDENTITY));
+            body_links.push(j.child);
+        } else {
+            if j.kind != JointType::Fixed {
+                welded_unsupported.push(j.name.clone());
+            }
+            carrier[j.child] = Some((pb, pp * j.origin * Kinematics::motion(j, q[ji])));
+        }
+    }
+    let total_mass: f64 = masses.iter().map(|m| m.props.mass).sum();
+    let floor_mass = (total_mass * 1e-6).max(1e-3);
+    let diagonal = asset_diagonal(asset, &poses).max(1e-3);
+
+    let mut world = PhysicsWorld::new();
+    let mut bodies = Vec::new();
+    for (bi, &link) in body_links.iter().enumerate() {
+        let links: Vec<usize> = (0..n)
+            .filter(|&l| carrier[l].is_some_and(|(b, _)| b == bi))
+            .collect();
+        let parts: Vec<MassProperties> = links
+            .iter()
+            .map(|&l| masses[l].props.transformed(&carrier[l].unwrap().1))
+            .collect();
+        let mut mp = MassProperties::combine(&parts);
+        if mp.mass <= 0.0 || mp.principal_moments()[0] <= 0.0 {
+            // Mass-less (or with a degenerate tensor): a small sphere of the floor mass
+            // at the body origin, so the chain stays solvable.
+            let r = 0.01 * diagonal;
+            mp = MassProperties::combine(&[
+                mp,
+                MassProperties {
+                    mass: floor_mass,
+                    com: mp.com,
+                    inertia: glam::DMat3::from_diagonal(DVec3::splat(0.4 * floor_mass * r * r)),
+                },
+            ]);
+        }
+        let is_root = kin.roots.contains(&link);
+        let builder = if is_root && !options.floating {
+            RigidBodyBuilder::fixed()
+        } else {
+            RigidBodyBuilder::dynamic()
+        };
+        let pose = poses[link].unwrap_or(DAffine3::IDENTITY);
+        let handle = world.insert_body(
+            builder
+                .pose(to_pose(&pose))
+                .additional_mass_properties(
+                    rapier3d::parry::mass_properties::MassProperties::with_inertia_matrix(
+                        mp.com.as_vec3(),
+                        mp.mass as f32,
+                        Mat3::from_cols(
+                            mp.inertia.x_axis.as_vec3(),
+                            mp.inertia.y_axis.as_vec3(),
+                            mp.inertia.z_axis.as_vec3(),
+                        ),
+                    ),
+                )
+                .can_sleep(false),
+        );
+        bodies.push(SimBody {
+            handle,
+            link,
+            links,
+            mass: mp.mass,
+        });
+    }
+
+    let mut collider_body = HashMap::new();
+    let mut collider_link = HashMap::new();
+    let mut fits = Vec::new();
+    for (bi, b) in bodies.iter().enumerate() {
+        for &l in &b.links {
+            let pose_in_body = carrier[l].unwrap().1;
+            let mut count = 0;
+            let (mut solid, mut hull_volume) = (0.0, 0.0);
+            let role = if asset
+                .link_geometry(l, GeometryRole::Collision)
+                .next()
+                .is_some()
+            {
+                GeometryRole::Collision
+            } else {
+                GeometryRole::Visual
+            };
+            for g in asset.link_geometry(l, role) {
+                let Some(m) = &g.mesh else { continue };
+                let points: Vec<Vec3> = m
+                    .vertices
+                    .iter()
+                    .filter(|v| v.is_finite())
+                    .map(|v| pose_in_body.transform_point3(v.as_dvec3()).as_vec3())
+                    .collect();
+                let Some(shape) = SharedShape::convex_hull(&points) else {
+                    continue;
+                };
+                let hull_mp = shape.mass_properties(1.0);
+                if let Some(exact) = exact_volume(m) {
+                    solid += exact;
+                    hull_volume += hull_mp.mass() as f64;
+                }
+                let h = world.insert_collider(
+                    ColliderBuilder::new(shape).density(0.0).friction(0.5),
+                    Some(b.handle),
+                );
+                collider_body.insert(h, bi);
+                collider_link.insert(h, l);
+                count += 1;
+            }
+            if count > 0 {
+                fits.push(ColliderFit {
+                    link: kin.link_names[l].clone(),
+                    colliders: count,
+                    method: "convex-hull",
+                    volume_ratio: (hull_volume > 0.0).then(|| solid / hull_volume),
+                });
+            }
+        }
+    }
+
+    let body_of_link = |l: usize| carrier[l].map(|(b, _)| b);
+    let mut joints: Vec<Option<SimJoint>> = (0..kin.joints.len()).map(|_| None).collect();
+    let omega = std::f64::consts::TAU * options.motor_hz;
+    let (stiffness, damping) = (omega * omega, 2.0 * options.motor_damping_ratio * omega);
+    for &ji in &kin.order {
+        let Some(j) = &kin.joints[ji] else { continue };
+        let (Some(axis), true) = (j.axis, j.kind.is_single_dof()) else {
+            continue;
+        };
+        let (Some(pb), Some(cb)) = (body_of_link(j.parent), body_of_link(j.child)) else {
+            continue;
+        };
+        let rotational = j.kind.is_rotational();
+        let along = DQuat::from_rotation_arc(DVec3::X, axis);
+        let frame1 = carrier[j.parent].unwrap().1 * j.origin * DAffine3::from_quat(along);
+        let frame2 = DAffine3::from_quat(along);
+        let (locked, jaxis, coord) = if rotational {
+            (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX, 3)
+        } else {
+            (JointAxesMask::LOCKED_PRISMATIC_AXES, JointAxis::LinX, 0)
+        };
+        let urdf_joint = &robot.joints[ji];
+        let limit = urdf_joint.limit.as_ref();
+        let effort = limit
+            .and_then(|l| l.effort)
+            .filter(|e| e.is_finite() && *e > 0.0);
+        let follower = j.mimic.is_some();
+        let mut builder = GenericJointBuilder::new(locked)
+            .local_frame1(to_pose(&frame1))
+            .local_frame2(to_pose(&frame2))
+            .contacts_enabled(options.all_pairs);
+        let limits = j.limits.filter(|_| j.kind != JointType::Continuous);
+        if let Some((lo, hi)) = limits {
+            builder = builder.limits(jaxis, [lo as f32, hi as f32]);
+        }
+        if !follower {
+            builder = builder
+                .motor_position(jaxis, q[ji] as f32, stiffness as f32, damping as f32)
+                .motor_max_force(jaxis, effort.map_or(f32::MAX, |e| e as f32));
+        }
+        let Some(handle) =
+            world.insert_multibody_joint(bodies[pb].handle, bodies[cb].handle, builder.build())
+        else {
+            continue;
+        };
+        joints[ji] = Some(SimJoint {
+            joint: ji,
+            name: j.name.clone(),
+            handle,
+            rotational,
+            axis: jaxis,
+            coord,
+            reference: q[ji],
+            limits,
+            effort,
+            velocity: limit
+                .and_then(|l| l.velocity)
+                .filter(|v| v.is_finite() && *v > 0.0),
+            follower,
+        });
+    }
+    let mut model = SimModel {
+        world,
+        bodies,
+        joints,
+        collider_body,
+        collider_link,
+        fits,
+        welded_unsupported,
+        link_names: kin.link_names.clone(),
+        diagonal,
+        gravity: super::hold::GRAVITY,
+    };
+    model.world.gravity = Vec3::new(0.0, 0.0, -super::hold::GRAVITY as f32);
+    model.world.integration_parameters.dt = 1.0 / 240.0;
+    model.initialise(robot, kin);
+    model
+}
+
+impl SimModel {
+    /// Collapses fixed roots to zero DoFs, moves every joint to its start value, sets
+    /// the URDF's damping and dry friction, and couples mimic followers.
+    fn initialise(&mut self, robot: &crate::model::urdf::Robot, kin: &Kinematics) {
+        let w = &mut self.world;
+        let handles: Vec<MultibodyJointHandle> =
+            self.joints.iter().flatten().map(|j| j.handle).collect();
+        for &h in &handles {
+            if let Some((mb, _)) = w.multibody_joints.get_mut(h) {
+                mb.forward_kinematics(&w.bodies, true);
+            }
+        }
+        for j in self.joints.iter().flatten() {
+            let Some((mb, link_id)) = w.multibody_joints.get_mut(j.handle) else {
+                continue;
+            };
+            let dof = mb.link(link_id).map(|l| l.assembly_id()).unwrap_or(0);
+            let mut disp = vec![0.0f32; mb.ndofs()];
+            if let Some(d) = disp.get_mut(dof) {
+                *d = j.reference as f32;
+            }
+            mb.apply_displacements(&disp);
+            let dynamics = robot.joints[j.joint].dynamics.unwrap_or_default();
+            if let Some(d) = mb.damping_mut().get_mut(dof) {
+                *d = dynamics.damping.max(0.0) as f32;
+            }
+            if let Some(f) = mb.frictions_mut().get_mut(dof) {
+                *f = dynamics.friction.max(0.0) as f32;
+            }
+        }
+        for j in self.joints.iter().flatten().filter(|j| j.follower) {
+            let Some((leader, m, o)) = kin.joints[j.joint].as_ref().and_then(|k| k.mimic) else {
+                continue;
+            };
+            let Some(lead) = self.joints[leader].as_ref() else {
+                continue;
+            };
+            let (Some((_, l1)), Some((_, l2))) = (
+                w.multibody_joints.get(lead.handle),
+                w.multibody_joints.get(j.handle),
+            ) else {
+                continue;
+            };
+            let coupling = rapier3d::dynamics::MultibodyDofCoupling {
+                link1: l1,
+                dof1: 0,
+                axis1: lead.coord,
+                link2: l2,
+                dof2: 0,
+                axis2: j.coord,
+                coeff: m as f32,
+                offset: o as f32,
+            };
+            if let Some((mb, _)) = w.multibody_joints.get_mut(j.handle) {
+                mb.add_dof_coupling(coupling);
+            }
+        }
+        for &h in &handles {
+            if let Some((mb, _)) = w.multibody_joints.get_mut(h) {
+                mb.forward_kinematics(&w.bodies, false);
+                mb.update_rigid_bodies(&mut w.bodies, true);
+            }
+        }
+    }
+
+    /// Every simulated joint's value (rad or m), by joint index (NaN elsewhere).
+    pub fn joint_values(&self) -> Vec<f64> {
+        self.joints
+            .iter()
+            .map(|j| {
+                j.as_ref()
+                    .and_then(|j| {
+                        let (mb, id) = self.world.multibody_joints.get(j.handle)?;
+                        Some(mb.link(id)?.joint().coords()[j.coord] as f64)
+                    })
+                    .unwrap_or(f64::NAN)
+            })
+            .collect()
+    }
+
+    /// Turns the holding motor of joint `ji` on (at `target`) or off.
+    pub fn set_motor(&mut self, ji: usize, target: Option<f64>, hz: f64, ratio: f64) {
+        let Some(j) = self.joints.get(ji).and_then(|j| j.as_ref()) else {
+            return;
+        };
+        let Some((mb, id)) = self.world.multibody_joints.get_mut(j.handle) else {
+            return;
+        };
+        let Some(link) = mb.link_mut(id) else { return };
+        let omega = std::f64::consts::TAU * hz;
+        let data = &mut link.joint.data;
+        match target {
+            Some(t) => {
+                data.set_motor_position(
+                    j.axis,
+                    t as f32,
+                    (omega * omega) as f32,
+                    (2.0 * ratio * omega) as f32,
+                );
+                data.set_motor_max_force(j.axis, j.effort.map_or(f32::MAX, |e| e as f32));
+            }
+            None => {
+                data.set_motor_position(j.axis, 0.0, 0.0, 0.0);
+                data.set_motor_max_force(j.axis, 0.0);
+            }
+        }
+    }
+
+    /// Kinetic plus gravitational potential energy (J), z = 0 as the datum.
+    pub fn energy(&self) -> f64 {
+        self.bodies
+            .iter()
+            .filter_map(|b| self.world.bodies.get(b.handle))
+            .filter(|rb| rb.is_dynamic())
+            .map(|rb| {
+                rb.kinetic_energy() as f64
+                    + rb.mass() as f64 * self.gravity * rb.center_of_mass().z as f64
+            })
+            .sum()
+    }
+}
+
+fn to_pose(t: &DAffine3) -> Pose {
+    let (_, r, tr) = t.to_scale_rotation_translation();
+    Pose::from_parts(tr.as_vec3(), Quat::from(r.normalize().as_quat()))
+}
+
+/// The volume a closed element encloses, when it does.
+fn exact_volume(mesh: &crate::mesh::TriMesh) -> Option<f64> {
+    let welded = crate::mesh::weld_vertices(mesh);
+    let n = welded.vertices.len() as u32;
+    if welded.triangles.iter().flatten().any(|&i| i >= n)
+        || !crate::sweep::topology::is_closed(&welded.triangles)
+    {
+        return None;
+    }
+    let v: Vec<DVec3> = welded.vertices.iter().map(|p| p.as_dvec3()).collect();
+    MassProperties::of_closed_surface(&v, &welded.triangles, 1.0).map(|p| p.mass)
+}
+
+fn asset_diagonal(asset: &Asset, poses: &[Option<DAffine3>]) -> f64 {
+    let mut lo = DVec3::splat(f64::INFINITY);
+    let mut hi = DVec3::splat(f64::NEG_INFINITY);
+    for g in &asset.geometry {
+        let (Some(m), Some(Some(p))) = (&g.mesh, poses.get(g.link)) else {
+            continue;
+        };
+        if let Some((a, b)) = m.aabb() {
+            for k in 0..8 {
+                let c = DVec3::new(
+                    if k & 1 == 0 { a.x } else { b.x } as f64,
+                    if k & 2 == 0 { a.y } else { b.y } as f64,
+                    if k & 4 == 0 { a.z } else { b.z } as f64,
+                );
+                let w = p.transform_point3(c);
+                lo = lo.min(w);
+                hi = hi.max(w);
+            }
+        }
+    }
+    if lo.x.is_finite() {
+        (hi - lo).length()
+    } else {
+        0.0
+    }
+}
