@@ -61,6 +61,9 @@ pub enum Command {
     /// Combine the JSONL outputs of shards (`check --shard K/N --jsonl FILE`)
     /// into one report, deduplicated by asset path and ordered by path.
     Merge(MergeArgs),
+    /// Run the asset in rapier's dynamics: mass properties, static hold torques, the
+    /// settle test, and free runs (`--release J=V --trace out.csv`).
+    Simulate(SimulateArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
     Completions {
         #[arg(value_enum)]
@@ -146,6 +149,88 @@ pub struct CheckArgs {
     /// Also write an HTML report with pictures to DIR (DIR/index.html, one folder per asset).
     #[arg(long, value_name = "DIR")]
     pub report: Option<PathBuf>,
+    /// Also run the dynamics stage (a `dynamics` section in the report; see `simulate`).
+    #[arg(long)]
+    pub simulate: bool,
+    #[command(flatten)]
+    pub sim: SimArgs,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct SimArgs {
+    /// Density (kg/m³) for links whose mass properties come from their geometry.
+    #[arg(long, default_value_t = crate::sim::inertial::DEFAULT_DENSITY)]
+    pub density: f64,
+    /// Leave the root link free (floating base) instead of fixed to the world.
+    #[arg(long)]
+    pub floating: bool,
+    /// Let links joined by a joint collide (off by default, as in simulators).
+    #[arg(long)]
+    pub all_pairs: bool,
+    /// Settle duration (s).
+    #[arg(long, default_value_t = 2.0)]
+    pub settle_seconds: f64,
+    /// Simulation steps per second.
+    #[arg(long, default_value_t = 240.0)]
+    pub rate: f64,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct SimulateArgs {
+    pub urdf: PathBuf,
+    #[command(flatten)]
+    pub sim: SimArgs,
+    /// Joint values for hold and the start pose: JOINT=VALUE[,JOINT=VALUE] (rad or m, `90deg`).
+    #[arg(long, value_delimiter = ',', value_parser = crate::render::asset::parse_joint_assignment)]
+    pub pose: Vec<(String, f64)>,
+    /// Release these joints from rest at these values: JOINT=VALUE[,JOINT=VALUE].
+    #[arg(long, value_delimiter = ',', value_parser = crate::render::asset::parse_joint_assignment)]
+    pub release: Vec<(String, f64)>,
+    /// With --release: every joint free, not only the released ones.
+    #[arg(long, requires = "release")]
+    pub free: bool,
+    /// With --release: seconds to run.
+    #[arg(long, default_value_t = 2.0)]
+    pub duration: f64,
+    /// With --release: write the trajectory as CSV (`t,<joint>,…`, rad or m).
+    #[arg(long, requires = "release")]
+    pub trace: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Write the report to FILE instead of standard output.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    #[arg(long = "package", value_parser = parse_package)]
+    pub packages: Vec<(String, PathBuf)>,
+}
+
+impl SimArgs {
+    fn options(&self, pose: Vec<(String, f64)>) -> Result<crate::sim::SimOptions, String> {
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("{name} must be a positive number, got {v}"))
+            }
+        };
+        positive("--density", self.density)?;
+        positive("--settle-seconds", self.settle_seconds)?;
+        positive("--rate", self.rate)?;
+        Ok(crate::sim::SimOptions {
+            density: self.density,
+            build: crate::sim::build::BuildOptions {
+                floating: self.floating,
+                all_pairs: self.all_pairs,
+                ..Default::default()
+            },
+            settle: crate::sim::settle::SettleOptions {
+                duration: self.settle_seconds,
+                rate: self.rate,
+            },
+            pose,
+            run_settle: true,
+        })
+    }
 }
 
 #[derive(clap::Args, Debug)]
@@ -341,6 +426,7 @@ pub fn run(cli: Cli) -> i32 {
             list,
         } => gen_scenarios(kind.as_deref(), out, seed, list),
         Command::Merge(args) => merge(args),
+        Command::Simulate(args) => simulate(args),
         Command::Completions { shell } => {
             let mut cmd = <Cli as clap::CommandFactory>::command();
             clap_complete::generate(shell, &mut cmd, "articheck", &mut std::io::stdout());
@@ -482,6 +568,14 @@ fn check(args: CheckArgs) -> i32 {
             skip_adjacent: args.skip_adjacent,
             ..Default::default()
         }),
+        simulate: match args.simulate.then(|| args.sim.options(Vec::new())) {
+            None => None,
+            Some(Ok(o)) => Some(o),
+            Some(Err(e)) => {
+                eprintln!("articheck: {e}");
+                return EXIT_USAGE;
+            }
+        },
     };
     if let Some(dir) = &args.report {
         let files: Vec<PathBuf> = items.into_iter().map(|i| i.path).collect();
@@ -690,6 +784,106 @@ fn calibrate(args: CalibrateArgs) -> i32 {
     }
     println!("{} limit(s) changed; wrote {}", edits.len(), out.display());
     EXIT_PASS
+}
+
+fn simulate(args: SimulateArgs) -> i32 {
+    let options = match args.sim.options(args.pose.clone()) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("articheck: {e}");
+            return EXIT_USAGE;
+        }
+    };
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        eprintln!("articheck: --duration must be a positive number of seconds");
+        return EXIT_USAGE;
+    }
+    let a = match load_for_output(&args.urdf, &args.packages) {
+        Ok(a) => a,
+        Err(code) => return code,
+    };
+    let Some(kin) = a.kinematics.as_ref() else {
+        eprintln!(
+            "articheck: {}: no kinematic tree to simulate\n  hint: `articheck check` explains why",
+            args.urdf.display()
+        );
+        return EXIT_FAIL;
+    };
+    let unknown: Vec<&str> = args
+        .pose
+        .iter()
+        .chain(&args.release)
+        .map(|(n, _)| n.as_str())
+        .filter(|n| kin.joint(n).is_none())
+        .collect();
+    if !unknown.is_empty() {
+        eprintln!("articheck: no joint named {}", unknown.join(", "));
+        return EXIT_USAGE;
+    }
+    let t0 = std::time::Instant::now();
+    let mut diagnostics = crate::checks::run_all(&a);
+    let dynamics = crate::sim::simulate(&a, &options, None);
+    if let Some(d) = &dynamics {
+        diagnostics.extend(crate::sim::rules::diagnostics(&a, d));
+    }
+    let timing = crate::report::Timing {
+        total: (t0.elapsed().as_secs_f64() * 1e6).round() / 1e3,
+        ..Default::default()
+    };
+    let mut report = crate::report::AssetReport::new(&a, diagnostics, Gate::default(), timing);
+    report.dynamics = dynamics;
+    if !args.release.is_empty() {
+        let mut start = options.pose.clone();
+        start.extend(args.release.iter().cloned());
+        let Some((mut model, _)) =
+            crate::sim::build_at(&a, options.density, &start, &options.build)
+        else {
+            return EXIT_FAIL;
+        };
+        let released: Vec<usize> = args
+            .release
+            .iter()
+            .map(|(n, _)| kin.joint_index[n])
+            .collect();
+        let trace = crate::sim::run::release(
+            &mut model,
+            &released,
+            args.free,
+            args.duration,
+            options.settle.rate,
+        );
+        if let Some(path) = &args.trace {
+            if let Err(e) = crate::fsutil::write_atomic(path, trace.to_csv().as_bytes()) {
+                eprintln!("articheck: cannot write {}: {e}", path.display());
+                return EXIT_USAGE;
+            }
+            eprintln!("wrote {} ({} rows)", path.display(), trace.rows.len());
+        }
+    }
+    let reports = vec![report];
+    let text = match args.format {
+        Format::Json => crate::report::json::render(&reports),
+        _ => {
+            let style = crate::report::text::Style {
+                color: false,
+                snippets: false,
+            };
+            let mut s = String::new();
+            for r in &reports {
+                s.push_str(&crate::report::text::render(r, style, &|_, _| None));
+            }
+            s
+        }
+    };
+    if let Err(e) = emit(&text, args.output.as_ref()) {
+        eprintln!("articheck: cannot write the report: {e}");
+        return EXIT_USAGE;
+    }
+    if reports[0].status == crate::report::Status::Fail {
+        EXIT_FAIL
+    } else {
+        EXIT_PASS
+    }
 }
 
 fn compare(args: CompareArgs) -> i32 {

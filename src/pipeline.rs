@@ -13,6 +13,8 @@ pub struct CheckOptions {
     pub gate: Gate,
     /// `None` skips the collision sweep (`--no-sweep`).
     pub sweep: Option<SweepOptions>,
+    /// `Some` runs the dynamics stage (`--simulate`).
+    pub simulate: Option<crate::sim::SimOptions>,
 }
 
 /// Checks one URDF. Never fails: an unreadable file becomes an `error` report.
@@ -45,6 +47,15 @@ pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Opt
         diagnostics.extend(sweep::rules::diagnostics(&asset, s));
     }
     let t_sweep = t0.elapsed() - t_load - t_checks;
+    let dynamics = options.simulate.as_ref().and_then(|o| {
+        let rest: Option<Vec<[String; 2]>> = sweep
+            .as_ref()
+            .map(|s| s.rest_contacts.iter().map(|r| r.links.clone()).collect());
+        crate::sim::simulate(&asset, o, rest.as_deref())
+    });
+    if let Some(d) = &dynamics {
+        diagnostics.extend(crate::sim::rules::diagnostics(&asset, d));
+    }
     let timing = Timing {
         load: ms(t_load),
         checks: ms(t_checks),
@@ -53,6 +64,7 @@ pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Opt
     };
     let mut report = AssetReport::new(&asset, diagnostics, options.gate, timing);
     report.sweep = sweep;
+    report.dynamics = dynamics;
     (report, Some(asset))
 }
 

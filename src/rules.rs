@@ -9,6 +9,7 @@ pub fn all_rules() -> Vec<&'static Rule> {
         .iter()
         .map(|c| c.rule)
         .chain(crate::sweep::rules::ALL.iter().copied())
+        .chain(crate::sim::rules::ALL.iter().copied())
         .collect()
 }
 

@@ -108,3 +108,177 @@ fn slider_on_a_thirty_degree_incline_accelerates_at_g_sin_30() {
     );
     assert!(err < 0.01, "{a} vs {want}");
 }
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-300)
+}
+
+#[test]
+fn box_cylinder_and_l_prism_mass_properties_equal_the_closed_form() {
+    let (_tmp, dir) = generated();
+    for name in ["mass_box", "mass_cylinder", "mass_l_prism", "open_shell"] {
+        let (asset, truth) = scenario(&dir, name);
+        let masses = sim::inertial::link_masses(&asset, truth["density"].as_f64().unwrap());
+        let m = &masses[0];
+        assert_eq!(m.source, sim::inertial::Source::Computed, "{name}");
+        assert_eq!(
+            m.approximate,
+            truth["approximate"].as_bool().unwrap(),
+            "{name}"
+        );
+        assert!(
+            rel(m.mass, truth["mass"].as_f64().unwrap()) < 1e-9,
+            "{name}: {}",
+            m.mass
+        );
+        let scale = truth["mass"].as_f64().unwrap();
+        for k in 0..3 {
+            let c = truth["com"][k].as_f64().unwrap();
+            assert!((m.com[k] - c).abs() < 1e-9, "{name} com: {:?}", m.com);
+        }
+        let big = (0..3)
+            .map(|i| truth["inertia"][i][i].as_f64().unwrap())
+            .fold(0.0, f64::max);
+        for i in 0..3 {
+            for j in 0..3 {
+                let want = truth["inertia"][i][j].as_f64().unwrap();
+                assert!(
+                    (m.inertia[i][j] - want).abs() <= 1e-9 * big,
+                    "{name} I[{i}][{j}] = {} vs {want} (mass {scale})",
+                    m.inertia[i][j]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn two_link_arm_hold_torques_equal_the_closed_form_at_three_poses() {
+    let (_tmp, dir) = generated();
+    let (asset, truth) = scenario(&dir, "two_link_arm");
+    for case in truth["torques"].as_array().unwrap() {
+        let pose = vec![
+            (
+                "shoulder".to_string(),
+                case["pose"]["shoulder"].as_f64().unwrap(),
+            ),
+            ("elbow".to_string(), case["pose"]["elbow"].as_f64().unwrap()),
+        ];
+        let options = sim::SimOptions {
+            pose,
+            run_settle: false,
+            ..Default::default()
+        };
+        let d = sim::simulate(&asset, &options, None).unwrap();
+        for joint in ["shoulder", "elbow"] {
+            let h = d.hold.iter().find(|h| h.joint == joint).unwrap();
+            let want = case[joint].as_f64().unwrap();
+            assert!(
+                (h.required - want).abs() <= 1e-9 * want.abs().max(1.0),
+                "{joint}: {} vs {want}",
+                h.required
+            );
+            assert_eq!(h.ok, Some(want.abs() <= h.effort.unwrap()));
+        }
+        let diags = sim::rules::diagnostics(&asset, &d);
+        let elbow_short =
+            case["elbow"].as_f64().unwrap().abs() > truth["elbow_effort"].as_f64().unwrap();
+        assert_eq!(diags.iter().any(|x| x.code == "D003"), elbow_short);
+    }
+}
+
+#[test]
+fn a_pair_interpenetrating_at_rest_explodes_and_is_named_and_separated_it_settles() {
+    let (_tmp, dir) = generated();
+    let options = sim::SimOptions {
+        settle: sim::settle::SettleOptions {
+            duration: 0.5,
+            rate: 240.0,
+        },
+        ..Default::default()
+    };
+    let (asset, _) = scenario(&dir, "overlap_pair");
+    let d = sim::simulate(&asset, &options, None).unwrap();
+    let s = d.settle.as_ref().unwrap();
+    assert!(s.exploded, "{s:?}");
+    assert_eq!(s.pairs.len(), 1);
+    assert_eq!(s.pairs[0].links, ["left".to_string(), "right".to_string()]);
+    assert!(
+        (s.pairs[0].depth - 0.04).abs() < 2e-3,
+        "{}",
+        s.pairs[0].depth
+    );
+    let diags = sim::rules::diagnostics(&asset, &d);
+    let boom = diags.iter().find(|x| x.code == "D001").expect("D001");
+    assert!(
+        boom.message.contains("`left` and `right`"),
+        "{}",
+        boom.message
+    );
+
+    let (asset, _) = scenario(&dir, "separated_pair");
+    let d = sim::simulate(&asset, &options, None).unwrap();
+    let s = d.settle.as_ref().unwrap();
+    assert!(!s.exploded && s.pairs.is_empty(), "{s:?}");
+    assert!(
+        s.peak_speed.linear < 1e-3 && s.max_drift.value < 1e-4,
+        "{s:?}"
+    );
+    assert!(
+        sim::rules::diagnostics(&asset, &d)
+            .iter()
+            .all(|x| x.code != "D001" && x.code != "D002")
+    );
+}
+
+#[test]
+fn the_cli_writes_a_trace_with_a_header_and_one_row_per_step() {
+    let (_tmp, dir) = generated();
+    let urdf = dir.join("dynamics/pendulum/pendulum.urdf");
+    let trace = dir.join("q.csv");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_articheck"))
+        .args([
+            "simulate",
+            urdf.to_str().unwrap(),
+            "--release",
+            "hinge=1.0",
+            "--duration",
+            "0.25",
+        ])
+        .args([
+            "--trace",
+            trace.to_str().unwrap(),
+            "--format",
+            "json",
+            "--settle-seconds",
+            "0.1",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(&trace).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "t,hinge");
+    assert_eq!(lines.len(), 1 + 61);
+    assert!(lines[1].starts_with("0,1"), "{}", lines[1]);
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let dyn_ = &doc["assets"][0]["dynamics"];
+    assert_eq!(doc["schema"], "articheck.report/1");
+    for key in [
+        "peak_speed",
+        "max_drift",
+        "energy_growth",
+        "exploded",
+        "pairs",
+    ] {
+        assert!(!dyn_["settle"][key].is_null(), "settle.{key}");
+    }
+    let mp = &dyn_["mass_properties"][1];
+    assert_eq!(mp["link"], "bob");
+    assert_eq!(mp["source"], "declared");
+    assert_eq!(mp["inertia"].as_array().unwrap().len(), 3);
+}

@@ -1,5 +1,6 @@
 //! What a check run found, per asset, and its renderings for people and machines.
 
+pub mod dynamics;
 pub mod html;
 pub mod json;
 pub mod text;
@@ -100,6 +101,9 @@ pub struct AssetReport {
     /// `sweep_setup`, `rest_contacts`, `copies` and `sweeps` (absent with --no-sweep).
     #[serde(flatten)]
     pub sweep: Option<crate::sweep::SweepReport>,
+    /// With `--simulate`: settle, hold, mass properties, colliders, importer notes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dynamics: Option<crate::sim::Dynamics>,
     pub timing_ms: Timing,
     /// The link tree, for the text report.
     #[serde(skip)]
@@ -178,6 +182,7 @@ impl AssetReport {
             links,
             joints,
             sweep: None,
+            dynamics: None,
             timing_ms: timing,
             tree: tree_lines(asset),
         }
@@ -201,6 +206,7 @@ impl AssetReport {
             links: Vec::new(),
             joints: Vec::new(),
             sweep: None,
+            dynamics: None,
             timing_ms: Timing::default(),
             tree: Vec::new(),
         }

@@ -73,6 +73,9 @@ pub fn render(
     if let Some(sweep) = &report.sweep {
         out.push_str(&sweep_table(sweep, style));
     }
+    if let Some(d) = &report.dynamics {
+        out.push_str(&super::dynamics::table(d));
+    }
     for d in &report.diagnostics {
         out.push_str(&diagnostic(d, style, source_line));
     }

@@ -83,7 +83,7 @@ fn pendulum() -> Scenario {
     let (m, d, alpha): (f64, f64, f64) = (2.0, 0.3, 0.5);
     let com = DVec3::new(d * alpha.sin(), 0.04, -d * alpha.cos());
     let rpy = DVec3::new(0.4, -0.3, 0.7);
-    let diag = DVec3::new(0.02, 0.05, 0.08);
+    let diag = DVec3::new(0.03, 0.05, 0.07);
     let i_com = rotation(rpy) * DMat3::from_diagonal(diag) * rotation(rpy).transpose();
     let i_o = i_com.y_axis.y + m * (com.x * com.x + com.z * com.z);
     let w2 = m * GRAVITY * d / i_o;

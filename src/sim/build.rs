@@ -71,6 +71,8 @@ pub struct SimJoint {
     pub velocity: Option<f64>,
     /// Follows another joint through a rapier DoF coupling (mimic).
     pub follower: bool,
+    pub parent_body: usize,
+    pub child_body: usize,
 }
 
 pub struct SimBody {
@@ -138,7 +140,7 @@ pub fn build(
     }
     let total_mass: f64 = masses.iter().map(|m| m.props.mass).sum();
     let floor_mass = (total_mass * 1e-6).max(1e-3);
-    let diagonal = asset_diagonal(asset, &poses).max(1e-3);
+    let diagonal = asset_diagonal(asset, &poses, masses).max(1e-3);
 
     let mut world = PhysicsWorld::new();
     let mut bodies = Vec::new();
@@ -306,6 +308,8 @@ pub fn build(
                 .and_then(|l| l.velocity)
                 .filter(|v| v.is_finite() && *v > 0.0),
             follower,
+            parent_body: pb,
+            child_body: cb,
         });
     }
     let mut model = SimModel {
@@ -389,6 +393,9 @@ impl SimModel {
                 mb.update_rigid_bodies(&mut w.bodies, true);
             }
         }
+        // Bodies posed by hand start asleep in rapier's islands: a held asset would
+        // then never be stepped at all.
+        w.wake_up_all(true);
     }
 
     /// Every simulated joint's value (rad or m), by joint index (NaN elsewhere).
@@ -466,9 +473,22 @@ fn exact_volume(mesh: &crate::mesh::TriMesh) -> Option<f64> {
     MassProperties::of_closed_surface(&v, &welded.triangles, 1.0).map(|p| p.mass)
 }
 
-fn asset_diagonal(asset: &Asset, poses: &[Option<DAffine3>]) -> f64 {
+/// Over the geometry, the link origins and the centres of mass (an arm described by
+/// inertials alone still has a size).
+fn asset_diagonal(asset: &Asset, poses: &[Option<DAffine3>], masses: &[LinkMass]) -> f64 {
     let mut lo = DVec3::splat(f64::INFINITY);
     let mut hi = DVec3::splat(f64::NEG_INFINITY);
+    for (l, p) in poses.iter().enumerate() {
+        let Some(p) = p else { continue };
+        for c in [
+            DVec3::ZERO,
+            masses.get(l).map_or(DVec3::ZERO, |m| m.props.com),
+        ] {
+            let w = p.transform_point3(c);
+            lo = lo.min(w);
+            hi = hi.max(w);
+        }
+    }
     for g in &asset.geometry {
         let (Some(m), Some(Some(p))) = (&g.mesh, poses.get(g.link)) else {
             continue;

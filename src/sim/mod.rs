@@ -8,12 +8,172 @@
 
 pub mod build;
 pub mod hold;
+pub mod importers;
 pub mod inertial;
 pub mod mass;
+pub mod rules;
 pub mod run;
 pub mod settle;
 
 use crate::model::Asset;
+use serde::Serialize;
+use std::time::Instant;
+
+#[derive(Clone, Debug)]
+pub struct SimOptions {
+    /// kg/m³ for links whose mass properties come from their geometry.
+    pub density: f64,
+    pub build: build::BuildOptions,
+    pub settle: settle::SettleOptions,
+    /// Joint values (name, rad or m) over the reference, for hold and the settle start.
+    pub pose: Vec<(String, f64)>,
+    /// Run the settle simulation (hold and mass properties are always computed).
+    pub run_settle: bool,
+}
+
+impl Default for SimOptions {
+    fn default() -> SimOptions {
+        SimOptions {
+            density: inertial::DEFAULT_DENSITY,
+            build: build::BuildOptions::default(),
+            settle: settle::SettleOptions::default(),
+            pose: Vec::new(),
+            run_settle: true,
+        }
+    }
+}
+
+/// Two links joined by a movable joint whose masses differ by more than 100:1.
+#[derive(Clone, Debug, Serialize)]
+pub struct MassRatio {
+    pub joint: String,
+    pub links: [String; 2],
+    pub masses: [f64; 2],
+    pub ratio: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct DynamicsTiming {
+    pub build: f64,
+    pub settle: f64,
+    pub total: f64,
+}
+
+/// The `dynamics` section of the report.
+#[derive(Clone, Debug, Serialize)]
+pub struct Dynamics {
+    pub density: f64,
+    pub gravity: f64,
+    pub floating: bool,
+    pub all_pairs: bool,
+    pub settle: Option<settle::Settle>,
+    pub hold: Vec<hold::Hold>,
+    pub mass_properties: Vec<inertial::LinkMass>,
+    pub colliders: Vec<build::ColliderFit>,
+    pub importers: Vec<importers::ImporterNote>,
+    pub mass_ratios: Vec<MassRatio>,
+    /// Floating/planar joints and joints with a zero axis: welded in the simulation.
+    pub welded_unsupported: Vec<String>,
+    pub time_ms: DynamicsTiming,
+    #[serde(skip)]
+    pub rotational: Vec<String>,
+    #[serde(skip)]
+    pub roots: Vec<String>,
+}
+
+/// Mass properties, hold torques and (unless `run_settle` is off) the settle test.
+/// `rest_contacts`: the sweep's rest pairs, to say whether an exploding pair is one.
+pub fn simulate(
+    asset: &Asset,
+    options: &SimOptions,
+    rest_contacts: Option<&[[String; 2]]>,
+) -> Option<Dynamics> {
+    let t0 = Instant::now();
+    let kin = asset.kinematics.as_ref()?;
+    let robot = asset.robot.as_ref()?;
+    let masses = inertial::link_masses(asset, options.density);
+    let q = start_values(kin, &options.pose);
+    let props: Vec<mass::MassProperties> = masses.iter().map(|m| m.props).collect();
+    let efforts: Vec<Option<f64>> = robot
+        .joints
+        .iter()
+        .map(|j| {
+            j.limit
+                .as_ref()
+                .and_then(|l| l.effort)
+                .filter(|e| e.is_finite())
+        })
+        .collect();
+    let g = glam::DVec3::new(0.0, 0.0, -hold::GRAVITY);
+    let hold = hold::static_torques(kin, &props, &q, g, &efforts);
+    let mut model = build::build(asset, kin, &masses, &q, &options.build);
+    let t_build = t0.elapsed();
+    let settle = options.run_settle.then(|| {
+        let mut s = settle::settle(&mut model, &options.settle);
+        if let Some(rest) = rest_contacts {
+            for p in &mut s.pairs {
+                p.in_rest_contacts = Some(rest.iter().any(|r| {
+                    (r[0] == p.links[0] && r[1] == p.links[1])
+                        || (r[0] == p.links[1] && r[1] == p.links[0])
+                }));
+            }
+        }
+        s
+    });
+    let t_settle = t0.elapsed() - t_build;
+    let mut mass_ratios = Vec::new();
+    for j in model.joints.iter().flatten() {
+        let (a, b) = (&model.bodies[j.parent_body], &model.bodies[j.child_body]);
+        let parent_static = kin.roots.contains(&a.link) && !options.build.floating;
+        let (ma, mb) = (a.mass, b.mass);
+        if parent_static || ma <= 0.0 || mb <= 0.0 {
+            continue;
+        }
+        let ratio = ma.max(mb) / ma.min(mb);
+        if ratio > 100.0 {
+            mass_ratios.push(MassRatio {
+                joint: j.name.clone(),
+                links: [
+                    kin.link_names[a.link].clone(),
+                    kin.link_names[b.link].clone(),
+                ],
+                masses: [ma, mb],
+                ratio,
+            });
+        }
+    }
+    let ms = |d: std::time::Duration| (d.as_secs_f64() * 1e6).round() / 1e3;
+    Some(Dynamics {
+        density: options.density,
+        gravity: hold::GRAVITY,
+        floating: options.build.floating,
+        all_pairs: options.build.all_pairs,
+        settle,
+        hold,
+        importers: importers::notes(&masses, &kin.roots),
+        mass_properties: masses,
+        colliders: std::mem::take(&mut model.fits),
+        mass_ratios,
+        welded_unsupported: model.welded_unsupported.clone(),
+        time_ms: DynamicsTiming {
+            build: ms(t_build),
+            settle: ms(t_settle),
+            total: ms(t0.elapsed()),
+        },
+        rotational: model
+            .joints
+            .iter()
+            .flatten()
+            .filter(|j| j.rotational)
+            .map(|j| j.name.clone())
+            .collect(),
+        roots: kin
+            .roots
+            .iter()
+            .map(|&r| kin.link_names[r].clone())
+            .collect(),
+    })
+}
 
 /// The model built at joint values `q` (independent values; followers resolved),
 /// with every joint's motor holding its start value. `None` without a kinematic tree.

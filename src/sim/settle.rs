@@ -22,21 +22,27 @@ impl Default for SettleOptions {
     }
 }
 
-/// The explosion threshold. A body that falls freely through the asset's own size
+/// The explosion threshold. A body that falls freely through the asset's own size D
 /// reaches `sqrt(2 g D)`; a held asset that moves faster than that was thrown, not
 /// dropped. Angular: a twentieth of the diagonal turning at that surface speed.
+/// Energy: motors and damping only dissipate, so kinetic + potential energy rising by
+/// more than 0.1 % of `M g D` (lifting the whole asset by its own size) is energy the
+/// solver injected, in practice by pushing interpenetrating links apart.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct Threshold {
     pub linear: f64,
     pub angular: f64,
+    /// J.
+    pub energy: f64,
 }
 
 impl Threshold {
-    pub fn for_diagonal(diagonal: f64, g: f64) -> Threshold {
+    pub fn new(diagonal: f64, mass: f64, g: f64) -> Threshold {
         let linear = (2.0 * g * diagonal).sqrt();
         Threshold {
             linear,
             angular: linear / (diagonal / 20.0),
+            energy: 1e-3 * mass * g * diagonal,
         }
     }
 }
@@ -53,8 +59,9 @@ pub struct PeakSpeed {
 
 #[derive(Clone, Debug, Serialize)]
 pub struct Drift {
+    /// The joint that drifted most for its allowance.
     pub joint: Option<String>,
-    /// rad or m: the largest |q(t) − q(0)| of a held joint.
+    /// rad or m: its largest |q(t) − q(0)|.
     pub value: f64,
 }
 
@@ -75,6 +82,9 @@ pub struct Settle {
     pub dt: f64,
     pub peak_speed: PeakSpeed,
     pub max_drift: Drift,
+    /// The drift allowed for that joint: 1 % of its range, at least 0.01 rad (or 1 %
+    /// of the asset's diagonal for a prismatic joint).
+    pub drift_allowance: f64,
     /// J: the largest rise of kinetic + potential energy over its start value. Held
     /// joints only dissipate, so growth is energy the solver created.
     pub energy_growth: f64,
@@ -89,9 +99,11 @@ pub struct Settle {
     pub trace: super::run::Trace,
 }
 
-/// Penetrating collider pairs before the first step, deepest first, one per link pair.
-pub fn rest_pairs(model: &mut SimModel, depth_floor: f64) -> Vec<RestPair> {
-    model.world.detect_collisions(&(), &());
+/// Penetrating collider pairs in the narrow phase, deepest first, one per link pair.
+/// Read after the first step: rapier detects contacts at the start of a step, so
+/// they are the start pose's. (Running the collision pipeline on its own before the
+/// first step consumes rapier's change tracking and leaves the bodies unsimulated.)
+pub fn rest_pairs(model: &SimModel, depth_floor: f64) -> Vec<RestPair> {
     let mut best: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
     for pair in model.world.narrow_phase.contact_pairs() {
         let (Some(&a), Some(&b)) = (
@@ -125,9 +137,19 @@ pub fn rest_pairs(model: &mut SimModel, depth_floor: f64) -> Vec<RestPair> {
 pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
     let dt = 1.0 / options.rate;
     model.world.integration_parameters.dt = dt as f32;
-    let threshold = Threshold::for_diagonal(model.diagonal, model.gravity);
-    // Deeper than a thousandth of the asset, or a millimetre: not a resting touch.
-    let pairs = rest_pairs(model, (1e-3 * model.diagonal).max(1e-3));
+    let moving_mass: f64 = model
+        .bodies
+        .iter()
+        .filter(|b| {
+            model
+                .world
+                .bodies
+                .get(b.handle)
+                .is_some_and(|rb| rb.is_dynamic())
+        })
+        .map(|b| b.mass)
+        .sum();
+    let threshold = Threshold::new(model.diagonal, moving_mass, model.gravity);
     let steps = (options.duration * options.rate).round().max(1.0) as usize;
     let start = model.joint_values();
     let e0 = model.energy();
@@ -138,11 +160,33 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
         joint: None,
         value: 0.0,
     };
+    let allowance: Vec<f64> = model
+        .joints
+        .iter()
+        .map(|j| {
+            j.as_ref().map_or(f64::INFINITY, |j| {
+                let floor = if j.rotational {
+                    0.01
+                } else {
+                    0.01 * model.diagonal
+                };
+                let range = j.limits.map_or(0.0, |(lo, hi)| hi - lo);
+                (0.01 * range).max(floor)
+            })
+        })
+        .collect();
+    let mut drift_allowance = allowance.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut worst = 0.0f64;
     let mut energy_growth = 0.0f64;
     let mut non_finite = false;
     let t0 = Instant::now();
+    let mut pairs = Vec::new();
     for step in 1..=steps {
         model.world.step();
+        if step == 1 {
+            // Deeper than a thousandth of the asset, or a millimetre: not a resting touch.
+            pairs = rest_pairs(model, (1e-3 * model.diagonal).max(1e-3));
+        }
         for b in &model.bodies {
             let Some(rb) = model.world.bodies.get(b.handle) else {
                 continue;
@@ -163,7 +207,9 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
             let d = (now - then).abs();
             if d.is_nan() && !then.is_nan() {
                 non_finite = true;
-            } else if d > drift.value {
+            } else if d / allowance[ji] > worst {
+                worst = d / allowance[ji];
+                drift_allowance = allowance[ji];
                 drift = Drift {
                     joint: model.joints[ji].as_ref().map(|j| j.name.clone()),
                     value: d,
@@ -182,7 +228,10 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
         }
     }
     let wall = t0.elapsed().as_secs_f64();
-    let exploded = non_finite || peak_lin > threshold.linear || peak_ang > threshold.angular;
+    let exploded = non_finite
+        || peak_lin > threshold.linear
+        || peak_ang > threshold.angular
+        || energy_growth > threshold.energy;
     Settle {
         duration: options.duration,
         dt,
@@ -192,6 +241,11 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
             link: peak_link,
         },
         max_drift: drift,
+        drift_allowance: if drift_allowance.is_finite() {
+            drift_allowance
+        } else {
+            0.0
+        },
         energy_growth,
         exploded,
         non_finite,
