@@ -17,7 +17,7 @@ use super::inertial::LinkMass;
 use super::mass::MassProperties;
 use crate::model::urdf::{GeometryRole, JointType};
 use crate::model::{Asset, Kinematics};
-use glam::{DAffine3, DQuat, DVec3, Mat3, Quat, Vec3};
+use glam::{DAffine3, DQuat, DVec3, Mat3, Vec3};
 use rapier3d::prelude::*;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -457,7 +457,7 @@ impl SimModel {
 
 fn to_pose(t: &DAffine3) -> Pose {
     let (_, r, tr) = t.to_scale_rotation_translation();
-    Pose::from_parts(tr.as_vec3(), Quat::from(r.normalize().as_quat()))
+    Pose::from_parts(tr.as_vec3(), r.normalize().as_quat())
 }
 
 /// The volume a closed element encloses, when it does.
