@@ -81,6 +81,8 @@ pub struct SimBody {
     pub link: usize,
     pub links: Vec<usize>,
     pub mass: f64,
+    /// Centre of mass in the body frame.
+    pub com: DVec3,
 }
 
 pub struct SimModel {
@@ -194,6 +196,7 @@ pub fn build(
             link,
             links,
             mass: mp.mass,
+            com: mp.com,
         });
     }
 
@@ -441,15 +444,18 @@ impl SimModel {
         }
     }
 
-    /// Kinetic plus gravitational potential energy (J), z = 0 as the datum.
+    /// Kinetic plus gravitational potential energy (J), z = 0 as the datum. The
+    /// centre of mass comes from the body pose and our own mass properties: rapier
+    /// fills in its world-frame centre of mass only during a step, so before the first
+    /// step it would read the body origin.
     pub fn energy(&self) -> f64 {
         self.bodies
             .iter()
-            .filter_map(|b| self.world.bodies.get(b.handle))
-            .filter(|rb| rb.is_dynamic())
-            .map(|rb| {
-                rb.kinetic_energy() as f64
-                    + rb.mass() as f64 * self.gravity * rb.center_of_mass().z as f64
+            .filter_map(|b| Some((b, self.world.bodies.get(b.handle)?)))
+            .filter(|(_, rb)| rb.is_dynamic())
+            .map(|(b, rb)| {
+                let com = rb.position().transform_point(b.com.as_vec3());
+                rb.kinetic_energy() as f64 + b.mass * self.gravity * com.z as f64
             })
             .sum()
     }

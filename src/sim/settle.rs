@@ -152,9 +152,7 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
     let threshold = Threshold::new(model.diagonal, moving_mass, model.gravity);
     let steps = (options.duration * options.rate).round().max(1.0) as usize;
     let start = model.joint_values();
-    // The baseline is taken after the first step: rapier fills in world-frame centres
-    // of mass during a step, so before it the potential energy reads the body origins.
-    let mut e0 = f64::NAN;
+    let e0 = model.energy();
     let mut trace = super::run::Trace::new(model);
     trace.push(0.0, &start);
     let (mut peak_lin, mut peak_ang, mut peak_link) = (0.0f64, 0.0f64, None);
@@ -219,9 +217,6 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
             }
         }
         let e = model.energy();
-        if step == 1 {
-            e0 = e;
-        }
         if e.is_finite() {
             energy_growth = energy_growth.max(e - e0);
         } else {
