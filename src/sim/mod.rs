@@ -97,11 +97,13 @@ pub fn simulate(
     let efforts: Vec<Option<f64>> = robot
         .joints
         .iter()
+        // `effort="0"` is how many files mark a passive or unactuated joint (the
+        // example-robot-data double pendulum): there is no limit to test against.
         .map(|j| {
             j.limit
                 .as_ref()
                 .and_then(|l| l.effort)
-                .filter(|e| e.is_finite())
+                .filter(|e| e.is_finite() && *e > 0.0)
         })
         .collect();
     let g = glam::DVec3::new(0.0, 0.0, -hold::GRAVITY);
