@@ -21,6 +21,7 @@ pub mod render;
 pub mod report;
 pub mod rules;
 pub mod scenario;
+pub mod sim;
 pub mod snap;
 pub mod sweep;
 pub mod work;

@@ -15,6 +15,8 @@ pub struct CheckOptions {
     pub sweep: Option<SweepOptions>,
     /// Thresholds and view of the axis snap's measurements (`joints[].alignment`).
     pub snap: crate::snap::SnapOptions,
+    /// `Some` runs the dynamics stage (`--simulate`).
+    pub simulate: Option<crate::sim::SimOptions>,
 }
 
 /// Checks one URDF. Never fails: an unreadable file becomes an `error` report.
@@ -55,6 +57,15 @@ pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Opt
         &options.snap,
     ));
     let t_sweep = t0.elapsed() - t_load - t_checks;
+    let dynamics = options.simulate.as_ref().and_then(|o| {
+        let rest: Option<Vec<[String; 2]>> = sweep
+            .as_ref()
+            .map(|s| s.rest_contacts.iter().map(|r| r.links.clone()).collect());
+        crate::sim::simulate(&asset, o, rest.as_deref())
+    });
+    if let Some(d) = &dynamics {
+        diagnostics.extend(crate::sim::rules::diagnostics(&asset, d));
+    }
     let timing = Timing {
         load: ms(t_load),
         checks: ms(t_checks),
@@ -68,6 +79,7 @@ pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Opt
             j.alignment = Some(a);
         }
     }
+    report.dynamics = dynamics;
     (report, Some(asset))
 }
 

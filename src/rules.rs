@@ -10,6 +10,7 @@ pub fn all_rules() -> Vec<&'static Rule> {
         .map(|c| c.rule)
         .chain(crate::sweep::rules::ALL.iter().copied())
         .chain(crate::snap::rules::ALL.iter().copied())
+        .chain(crate::sim::rules::ALL.iter().copied())
         .collect()
 }
 

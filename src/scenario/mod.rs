@@ -4,6 +4,7 @@ pub mod broken;
 pub mod builder;
 pub mod cabinet;
 pub mod contact;
+pub mod dynamics;
 pub mod hinged;
 pub mod mechanisms;
 pub mod scale;
@@ -31,6 +32,10 @@ pub static KINDS: &[Kind] = &[
     Kind {
         name: "broken",
         summary: "one deliberately broken URDF per diagnostic code, plus hostile inputs",
+    },
+    Kind {
+        name: "dynamics",
+        summary: "pendulum, incline, two-link arm, mass-property solids, open shell, overlapping pair (simulate)",
     },
     Kind {
         name: "all",
@@ -85,6 +90,7 @@ pub fn generate_sized(
         "broken" => broken::write_all(&out.join("broken")).map_err(io),
         "chain" | "star" => scale::write(kind, scale_links, out).map(|p| vec![p]),
         "hinged" => hinged::write_all(out, seed).map_err(io),
+        "dynamics" => dynamics::write_all(out).map_err(io),
         "defaults" | "all" => {
             let mut v = Vec::new();
             let kinds: &[&str] = if kind == "all" {
