@@ -1,0 +1,93 @@
+//! `compare`: `articheck compare --format json` as a call.
+
+use crate::errors::{load_error, must_exist};
+use crate::options;
+use articheck::compare::{Align, CompareOptions, Normalize, batch, compare_assets, report};
+use articheck::model::Asset;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+/// Compares `pred` with `gt` (two URDFs, or two directories paired by relative path) and
+/// returns the CLI's JSON (`articheck.compare/1`, or `articheck.compare-batch/1`).
+#[pyfunction]
+#[pyo3(signature = (
+    pred, gt, *, states = 6, points = 100_000, part_points = None, threshold = 0.05,
+    align = "none", normalize = "gt", seed = 0, packages = None
+))]
+#[allow(clippy::too_many_arguments)] // one per CLI flag, as keyword-only Python arguments
+pub fn compare(
+    py: Python<'_>,
+    pred: PathBuf,
+    gt: PathBuf,
+    states: usize,
+    points: usize,
+    part_points: Option<usize>,
+    threshold: f64,
+    align: &str,
+    normalize: &str,
+    seed: u64,
+    packages: Option<BTreeMap<String, PathBuf>>,
+) -> PyResult<String> {
+    must_exist(&pred)?;
+    must_exist(&gt)?;
+    let options = CompareOptions {
+        states: options::count("states", states)?,
+        points: options::count("points", points)?,
+        part_points: options::count("part_points", part_points.unwrap_or(points.min(20_000)))?,
+        threshold: match threshold {
+            t if t.is_finite() && t > 0.0 => t,
+            t => {
+                return Err(PyValueError::new_err(format!(
+                    "threshold must be a positive number, got {t}"
+                )));
+            }
+        },
+        align: match options::choice("align", align, &["none", "rigid"])? {
+            "rigid" => Align::Rigid,
+            _ => Align::None,
+        },
+        normalize: match options::choice("normalize", normalize, &["gt", "per-asset", "none"])? {
+            "gt" => Normalize::Gt,
+            "per-asset" => Normalize::PerAsset,
+            _ => Normalize::None,
+        },
+        seed,
+    };
+    let load = options::load_options(packages, false, None);
+    let result = py.detach(|| -> Result<serde_json::Value, (String, String)> {
+        match (pred.is_dir(), gt.is_dir()) {
+            (true, true) => batch::compare_dirs(&pred, &gt, &load, &options)
+                .map(|b| batch::to_json(&b, &options))
+                .map_err(|e| ("E000".into(), e.to_string())),
+            (false, false) => {
+                let read = |p: &PathBuf| {
+                    Asset::load(p, &load).map_err(|e| ("E000".to_string(), e.to_string()))
+                };
+                let (a, b) = (read(&pred)?, read(&gt)?);
+                compare_assets(&a, &b, &options)
+                    .map(|c| report::to_json(&c, &pred, &gt))
+                    .map_err(|e| {
+                        (
+                            "E000".into(),
+                            format!(
+                                "cannot compare {} with {}: {e} (articheck.check diagnoses an asset)",
+                                pred.display(),
+                                gt.display()
+                            ),
+                        )
+                    })
+            }
+            _ => Err((
+                String::new(),
+                "pred and gt must both be URDF files or both be directories".into(),
+            )),
+        }
+    });
+    match result {
+        Ok(v) => Ok(v.to_string()),
+        Err((code, message)) if code.is_empty() => Err(PyValueError::new_err(message)),
+        Err((code, message)) => Err(load_error(py, &code, &message)),
+    }
+}
