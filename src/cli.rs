@@ -1,11 +1,11 @@
 //! The command line: a thin layer over the library.
 
 use crate::diagnostic::Severity;
-use crate::rules;
 use crate::model::LoadOptions;
 use crate::model::package::PackageMap;
 use crate::pipeline::CheckOptions;
 use crate::report::{self, Gate};
+use crate::rules;
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};

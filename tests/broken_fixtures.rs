@@ -3,9 +3,9 @@
 //! the sandbox; batches; exit codes.
 
 use articheck::checks::{self, Severity};
-use articheck::rules;
 use articheck::model::asset::GeometrySource;
 use articheck::model::{Asset, LoadOptions};
+use articheck::rules;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -91,8 +91,8 @@ pub fn run_all(asset: &Asset) -> Vec<Diagnostic> {
 
 /// What every check file needs.
 pub(crate) mod prelude {
-    pub use crate::diagnostic::{Rule, Severity, Sink};
     pub use super::helpers::*;
+    pub use crate::diagnostic::{Rule, Severity, Sink};
     pub use crate::mesh::{MeshError, MeshErrorKind, TriMesh};
     pub use crate::model::asset::{GeometrySource, LinkGeometry};
     pub use crate::model::package;
