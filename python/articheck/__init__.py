@@ -108,6 +108,11 @@ class Diagnostic:
         return f"{self.severity}[{self.code}] {self.name}: {self.message}{at}"
 
 
+def _field(key: str, default: Any, doc: str) -> Any:
+    """A read-only property giving a copy of the report's ``key`` (``default`` when absent)."""
+    return property(lambda self: copy.deepcopy(self._data.get(key, default)), doc=doc)
+
+
 class Report:
     """What ``check`` found for one asset.
 
@@ -148,36 +153,19 @@ class Report:
         """Every finding, in report order."""
         return [Diagnostic._from(d) for d in self._data.get("diagnostics", [])]
 
-    @property
-    def links(self) -> List[Dict[str, Any]]:
-        """Per link: ``name``, ``parent_joint``, ``visual_triangles``, ``collision_triangles``, ``mass``."""
-        return copy.deepcopy(self._data.get("links", []))
-
-    @property
-    def joints(self) -> List[Dict[str, Any]]:
-        """Per joint: ``name``, ``type``, ``parent``, ``child``, ``axis``, ``limits``, ``mimic``."""
-        return copy.deepcopy(self._data.get("joints", []))
-
-    @property
-    def sweeps(self) -> List[Dict[str, Any]]:
-        """One sweep per non-fixed joint: ``joint``, ``declared``, ``free``, ``first_contact``,
-        ``status`` {``upper``, ``lower``}, ... (README, "JSON report")."""
-        return copy.deepcopy(self._data.get("sweeps", []))
-
-    @property
-    def rest_contacts(self) -> List[Dict[str, Any]]:
-        """Link pairs touching or overlapping at the reference pose: ``links``, ``overlap``, ``kind``, ..."""
-        return copy.deepcopy(self._data.get("rest_contacts", []))
-
-    @property
-    def sweep_setup(self) -> Optional[Dict[str, Any]]:
-        """The sweep's tolerance, reference pose and settings, or ``None`` without a sweep."""
-        return copy.deepcopy(self._data.get("sweep_setup"))
-
-    @property
-    def copies(self) -> List[Dict[str, Any]]:
-        """Ghost / fused copies of a part found at rest."""
-        return copy.deepcopy(self._data.get("copies", []))
+    links = _field("links", [], "Per link: ``name``, ``parent_joint``, ``visual_triangles``, ``collision_triangles``, ``mass``.")
+    joints = _field("joints", [], "Per joint: ``name``, ``type``, ``parent``, ``child``, ``axis``, ``limits``, ``mimic``.")
+    sweeps = _field(
+        "sweeps",
+        [],
+        "One sweep per non-fixed joint: ``joint``, ``declared``, ``free``, ``first_contact``, "
+        '``status`` {``upper``, ``lower``}, ... (README, "JSON report").',
+    )
+    rest_contacts = _field(
+        "rest_contacts", [], "Link pairs touching or overlapping at the reference pose: ``links``, ``overlap``, ``kind``, ..."
+    )
+    sweep_setup = _field("sweep_setup", None, "The sweep's tolerance, reference pose and settings, or ``None`` without a sweep.")
+    copies = _field("copies", [], "Ghost / fused copies of a part found at rest.")
 
     @property
     def timing_ms(self) -> Dict[str, float]:

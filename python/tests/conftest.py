@@ -50,6 +50,14 @@ def shared_urdfs(shared_assets):
 
 
 @pytest.fixture(scope="session")
+def shared_reports(shared_urdfs):
+    """check() of every shared asset, once per session, on two workers."""
+    import articheck
+
+    return articheck.check([str(u) for u in shared_urdfs], jobs=2)
+
+
+@pytest.fixture(scope="session")
 def scenarios() -> Path:
     return REPO / "scenarios"
 

@@ -14,10 +14,10 @@ def test_runs_against_the_installed_package():
     assert "site-packages" in articheck.__file__ or "dist-packages" in articheck.__file__
 
 
-def test_every_shared_asset_matches_the_cli(cli, shared_urdfs):
+def test_every_shared_asset_matches_the_cli(cli, shared_urdfs, shared_reports):
     # One CLI process and one Python batch over the same list, each on two workers.
     expected = cli_json(cli, "check", "--format", "json", "--jobs", "2", *shared_urdfs)["assets"]
-    reports = articheck.check([str(u) for u in shared_urdfs], jobs=2)
+    reports = shared_reports
     assert len(reports) == len(expected) == len(shared_urdfs)
     for report, want in zip(reports, expected):
         got = report.to_dict()

@@ -37,11 +37,11 @@ def test_render_errors(tmp_path, scenarios):
         articheck.render(urdf, joints={"no_such_joint": 1.0})
 
 
-def test_two_threads_beat_one_after_the_other(shared_urdfs, capsys):
+def test_two_threads_beat_one_after_the_other(shared_urdfs, shared_reports, capsys):
     """Reports the figure; asserts nothing about timing (the machine may be busy)."""
-    # Two different, non-trivial assets.
-    a, b = shared_urdfs[0], shared_urdfs[-1]
-    articheck.check([a, b])  # warm the file cache
+    # The two slowest shared assets (their files are in the page cache by now).
+    slowest = sorted(zip(shared_reports, shared_urdfs), key=lambda rp: -rp[0].timing_ms["total"])
+    (_, a), (_, b) = slowest[:2]
     t0 = time.perf_counter()
     ra, rb = articheck.check(a), articheck.check(b)
     sequential = time.perf_counter() - t0
@@ -56,6 +56,32 @@ def test_two_threads_beat_one_after_the_other(shared_urdfs, capsys):
     assert out[a].status == ra.status and out[b].status == rb.status
     with capsys.disabled():
         print(
-            f"\nGIL: check({a.parent.name}) + check({b.parent.name}): one after the other {sequential:.2f} s, "
+            f"\nGIL: check({a.name}) + check({b.name}): one after the other {sequential:.2f} s, "
             f"two threads {parallel:.2f} s (ratio {parallel / sequential:.2f})"
         )
+
+
+def test_python_keeps_running_while_check_works(shared_urdfs, shared_reports):
+    """The GIL is released: the main thread keeps looping while another thread is inside check().
+
+    Held, the main thread would stall for the whole native call; released, its longest pause is
+    an OS scheduling slice. (A functional check, not a speed claim.)"""
+    _, slowest = max(zip(shared_reports, shared_urdfs), key=lambda rp: rp[0].timing_ms["total"])
+    done = threading.Event()
+    took = []
+
+    def work():
+        t0 = time.perf_counter()
+        articheck.check(slowest)
+        took.append(time.perf_counter() - t0)
+        done.set()
+
+    worker = threading.Thread(target=work)
+    last, longest, spins = time.perf_counter(), 0.0, 0
+    worker.start()
+    while not done.is_set():
+        now = time.perf_counter()
+        longest, last, spins = max(longest, now - last), now, spins + 1
+    worker.join()
+    assert spins > 100
+    assert longest < 0.5 * took[0], f"main thread stalled {longest:.3f} s of a {took[0]:.3f} s check"
