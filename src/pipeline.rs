@@ -40,7 +40,13 @@ pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Opt
     };
     let t_load = t0.elapsed();
     let mut diagnostics = checks::run_all(&asset);
-    let alignments = crate::snap::align_asset(&asset, &options.snap);
+    // Measured with the sweep only: each joint's moving part is its whole subtree, so
+    // on long chains this is quadratic, and `--no-sweep` promises the linear static
+    // checks (tests/scale.rs).
+    let alignments = match &options.sweep {
+        Some(_) => crate::snap::align_asset(&asset, &options.snap),
+        None => Vec::new(),
+    };
     let t_checks = t0.elapsed() - t_load;
     let sweep = options
         .sweep

@@ -130,6 +130,14 @@ pub(crate) mod helpers {
         seen.into_iter().filter(|(_, s)| s.len() > 1).collect()
     }
 
+    /// "`a` -> `b` -> `c`": how loop diagnostics name the links or joints on a loop.
+    pub fn arrow_path<'a>(names: impl Iterator<Item = &'a &'a str>) -> String {
+        names
+            .map(|n| format!("`{n}`"))
+            .collect::<Vec<_>>()
+            .join(" -> ")
+    }
+
     /// The candidate closest to `name` by edit distance, if it is close enough to be a typo.
     pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<&'a str> {
         candidates

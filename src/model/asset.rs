@@ -309,6 +309,30 @@ impl Asset {
         })
     }
 
+    /// The box around every element's mesh with each link at `poses` (the corners
+    /// of each mesh's own box, posed); `None` when nothing is placed.
+    pub fn posed_bounds(&self, poses: &[Option<glam::DAffine3>]) -> Option<(DVec3, DVec3)> {
+        let mut lo = DVec3::splat(f64::INFINITY);
+        let mut hi = -lo;
+        for g in &self.geometry {
+            let (Some(m), Some(Some(pose))) = (&g.mesh, poses.get(g.link)) else {
+                continue;
+            };
+            let Some((a, b)) = m.aabb() else { continue };
+            for c in 0..8 {
+                let corner = DVec3::new(
+                    if c & 1 == 0 { a.x } else { b.x } as f64,
+                    if c & 2 == 0 { a.y } else { b.y } as f64,
+                    if c & 4 == 0 { a.z } else { b.z } as f64,
+                );
+                let w = pose.transform_point3(corner);
+                lo = lo.min(w);
+                hi = hi.max(w);
+            }
+        }
+        lo.is_finite().then_some((lo, hi))
+    }
+
     /// Geometry of `link` in `role`, in the link frame.
     pub fn link_geometry(
         &self,

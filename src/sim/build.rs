@@ -495,22 +495,9 @@ fn asset_diagonal(asset: &Asset, poses: &[Option<DAffine3>], masses: &[LinkMass]
             hi = hi.max(w);
         }
     }
-    for g in &asset.geometry {
-        let (Some(m), Some(Some(p))) = (&g.mesh, poses.get(g.link)) else {
-            continue;
-        };
-        if let Some((a, b)) = m.aabb() {
-            for k in 0..8 {
-                let c = DVec3::new(
-                    if k & 1 == 0 { a.x } else { b.x } as f64,
-                    if k & 2 == 0 { a.y } else { b.y } as f64,
-                    if k & 4 == 0 { a.z } else { b.z } as f64,
-                );
-                let w = p.transform_point3(c);
-                lo = lo.min(w);
-                hi = hi.max(w);
-            }
-        }
+    if let Some((a, b)) = asset.posed_bounds(poses) {
+        lo = lo.min(a);
+        hi = hi.max(b);
     }
     if lo.x.is_finite() {
         (hi - lo).length()

@@ -44,11 +44,7 @@ pub fn run(asset: &Asset, out: &mut Sink) {
                 break; // an unknown joint: J008's finding
             }
             if let Some(&pos) = on_chain.get(next) {
-                let text = chain[pos..]
-                    .iter()
-                    .map(|c| format!("`{c}`"))
-                    .collect::<Vec<_>>()
-                    .join(" -> ");
+                let text = arrow_path(chain[pos..].iter());
                 out.emit(
                     &RULE,
                     Subject::Joint(j.name.clone()),

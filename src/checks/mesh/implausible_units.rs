@@ -62,25 +62,6 @@ pub fn run(asset: &Asset, out: &mut Sink) {
 fn asset_extent(asset: &Asset) -> Option<f64> {
     let kin = asset.kinematics.as_ref()?;
     let (q, _) = kin.reference();
-    let poses = kin.link_poses(&q);
-    let mut lo = glam::DVec3::splat(f64::INFINITY);
-    let mut hi = -lo;
-    for g in &asset.geometry {
-        let (Some(m), Some(Some(pose))) = (&g.mesh, poses.get(g.link)) else {
-            continue;
-        };
-        if let Some((a, b)) = m.aabb() {
-            for c in 0..8 {
-                let p = glam::DVec3::new(
-                    if c & 1 == 0 { a.x } else { b.x } as f64,
-                    if c & 2 == 0 { a.y } else { b.y } as f64,
-                    if c & 4 == 0 { a.z } else { b.z } as f64,
-                );
-                let w = pose.transform_point3(p);
-                lo = lo.min(w);
-                hi = hi.max(w);
-            }
-        }
-    }
-    lo.is_finite().then(|| (hi - lo).length())
+    let (lo, hi) = asset.posed_bounds(&kin.link_poses(&q))?;
+    Some((hi - lo).length())
 }

@@ -37,12 +37,7 @@ pub fn run(asset: &Asset, out: &mut Sink) {
             };
             let Some(p) = j.parent.as_deref() else { break };
             if let Some(&pos) = on_path.get(p) {
-                let loop_text = path[pos..]
-                    .iter()
-                    .rev()
-                    .map(|l| format!("`{l}`"))
-                    .collect::<Vec<_>>()
-                    .join(" -> ");
+                let loop_text = arrow_path(path[pos..].iter().rev());
                 out.emit(
                     &RULE,
                     Subject::Joint(j.name.clone()),
