@@ -76,6 +76,7 @@ pub fn check(
             skip_adjacent,
             ..Default::default()
         }),
+        ..Default::default()
     };
     let mut batch = runner::BatchOptions::new(check_options);
     if let Some(j) = jobs {

@@ -18,6 +18,7 @@ pub fn load_options(
         packages: PackageMap::from_env(packages.unwrap_or_default().into_iter().collect()),
         sandbox,
         asset_root,
+        ..Default::default()
     }
 }
 
