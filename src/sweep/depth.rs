@@ -27,6 +27,7 @@
 //! Each point's depth at the reference is its allowance: a contact is a point
 //! deeper than its allowance plus the tolerance.
 
+use super::material;
 use crate::fxhash::FxHashMap;
 use glam::{DAffine3, DVec3, Vec3};
 use rapier3d::parry::bounding_volume::{Aabb, BoundingVolume};
@@ -48,9 +49,21 @@ pub struct Sheet {
     fold: Vec<[bool; 3]>,
     /// Per corner: on a rim or a fold through some other face's edge.
     fold_corner: Vec<[bool; 3]>,
+    /// Per face: which side is the part's material ([`material`]).
+    material: Vec<i8>,
 }
 
 impl Sheet {
+    /// The faces of `mesh`, a part of `part` whose solids decide which
+    /// crossings are entries ([`material::sides`]).
+    pub fn of_part(mesh: &TriMesh, part: &TriMesh) -> Sheet {
+        Sheet {
+            material: material::sides(mesh, part),
+            ..Sheet::new(mesh)
+        }
+    }
+
+    /// The faces of `mesh`, every one a sheet (crossed either way counts).
     pub fn new(mesh: &TriMesh) -> Sheet {
         let n = mesh.num_triangles();
         let mut tris = Vec::with_capacity(n);
@@ -122,6 +135,7 @@ impl Sheet {
             .map(|c| c.map(|v| on_rim[v as usize]))
             .collect();
         Sheet {
+            material: vec![material::SHEET; tris.len()],
             tris,
             normals,
             fold,
@@ -280,7 +294,11 @@ impl Watch {
                 }
                 dx.signum()
             };
-            if d.signum() == side0 {
+            // Into the material of a solid, or through a sheet; a point
+            // leaving a solid (a door's lip embedded in its frame at rest)
+            // crosses faces as well and is not a penetration.
+            let m = sheet.material[f];
+            if d.signum() == side0 || (m != material::SHEET && side0 != f64::from(m)) {
                 continue;
             }
             if sheet.within(f, p - d * n, tol, false) && sheet.within(f, p0 - d0 * n, tol, true) {
@@ -304,13 +322,15 @@ pub struct SheetPair {
 }
 
 impl SheetPair {
-    /// `bands`: `[a's band, b's band]` in their links' frames; `a_to_b` at rest;
+    /// `bands`: `[a's band, b's band]` in their links' frames, parts of the
+    /// whole links `parts`; `a_to_b` at rest;
     /// `centroids` of all of `a` and all of `b`, in their frames.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         a: usize,
         b: usize,
         bands: [TriMesh; 2],
+        parts: [&TriMesh; 2],
         centroids: [DVec3; 2],
         a_to_b: &DAffine3,
         tol: f64,
@@ -333,8 +353,8 @@ impl SheetPair {
             ),
         ];
         let sheets = [
-            (band_b.clone(), Sheet::new(&band_b)),
-            (band_a.clone(), Sheet::new(&band_a)),
+            (band_b.clone(), Sheet::of_part(&band_b, parts[1])),
+            (band_a.clone(), Sheet::of_part(&band_a, parts[0])),
         ];
         watches[0].settle(&sheets[0].0, &sheets[0].1, a_to_b, tol, reach);
         watches[1].settle(&sheets[1].0, &sheets[1].1, &b_to_a, tol, reach);
@@ -470,6 +490,27 @@ mod tests {
         // Round the rim instead of through the sheet: beside it, not under it.
         let beside = DAffine3::from_translation(DVec3::new(0.7, 0.0, -0.4));
         assert!(w.deepest(&sheet_mesh, &sheet, &beside, 1e-3, 1.0).is_none());
+    }
+
+    #[test]
+    fn a_point_leaving_a_solid_panel_is_not_a_penetration_but_one_entering_it_is() {
+        let slab = material::fixtures::cuboid(Vec3::ZERO, Vec3::new(1.0, 1.0, 0.1), true, false);
+        let bulk = [DVec3::new(0.5, 0.5, 0.5), DVec3::new(0.5, 0.5, 0.05)];
+        let up = |z: f64| DAffine3::from_translation(DVec3::new(0.0, 0.0, z));
+        let depth = |sheet: &Sheet, from: f64, to: f64| {
+            let w = Watch::new(vec![DVec3::new(0.5, 0.5, from)], &DAffine3::IDENTITY, bulk);
+            w.deepest(&slab, sheet, &up(to - from), 1e-3, 1.0)
+                .map_or(0.0, |d| d.excess)
+        };
+        let solid = Sheet::of_part(&slab, &slab);
+        // Sunk into the panel at rest and pulled out through its top face.
+        assert_eq!(depth(&solid, 0.05, 0.3), 0.0);
+        // The same faces read as sheets count the way out as a crossing (0.1
+        // is an f32 corner).
+        let as_sheets = depth(&Sheet::new(&slab), 0.05, 0.3);
+        assert!((as_sheets - 0.2).abs() < 1e-6, "{as_sheets}");
+        // From above into the panel: as deep as it went.
+        assert!((depth(&solid, 0.3, 0.07) - 0.03).abs() < 1e-6);
     }
 
     #[test]

@@ -13,6 +13,7 @@ pub mod clearance;
 pub mod depth;
 pub mod exact;
 pub mod limit_continuous;
+pub mod material;
 pub mod rest;
 pub mod rules;
 pub mod speed;

@@ -241,16 +241,23 @@ impl World {
         let (band_a, band_b) = (band(a, b)?, band(b, a)?);
         let a_to_b = self.poses64[b]?.inverse() * self.poses64[a]?;
         let centroids = [self.centroid(a)?, self.centroid(b)?];
+        let parts = [self.part_mesh(a)?, self.part_mesh(b)?];
         Some(super::depth::SheetPair::new(
             a,
             b,
             [band_a, band_b],
+            parts,
             centroids,
             &a_to_b,
             tol,
             spacing,
             tol + near as f64,
         ))
+    }
+
+    /// The whole collision mesh of `l`, in its frame.
+    fn part_mesh(&self, l: usize) -> Option<&TriMesh> {
+        self.shapes[l].as_ref()?.shape.as_trimesh()
     }
 
     fn centroid(&self, l: usize) -> Option<glam::DVec3> {
@@ -293,10 +300,12 @@ impl World {
         let a_to_b = self.poses64[b]?.inverse() * self.poses64[a]?;
         let reach = tol + near as f64;
         let centroids = [self.centroid(a)?, self.centroid(b)?];
+        let parts = [self.part_mesh(a)?, self.part_mesh(b)?];
         let pair = super::depth::SheetPair::new(
             a,
             b,
             [band_a, band_b],
+            parts,
             centroids,
             &a_to_b,
             tol,
