@@ -1098,6 +1098,7 @@ fn compare(args: CompareArgs) -> i32 {
             NormalizeArg::None => Normalize::None,
         },
         seed: args.seed,
+        keep_points: false,
     };
     if options.states == 0 || options.points == 0 || options.part_points == 0 {
         eprintln!("articheck: --states, --points and --part-points must be at least 1");

@@ -3,6 +3,7 @@
 
 mod common;
 
+use articheck::compare::chamfer::compare_point_sets;
 use articheck::compare::protocol::{Align, CompareOptions, Comparison, Normalize, compare_assets};
 use articheck::compare::report;
 use articheck::model::{Asset, LoadOptions};
@@ -23,6 +24,7 @@ fn opts(states: usize, points: usize, normalize: Normalize) -> CompareOptions {
         align: Align::None,
         normalize,
         seed: 3,
+        keep_points: false,
     }
 }
 
@@ -130,6 +132,38 @@ fn translated_prediction_gives_the_closed_form_directional_distances() {
     let tr = r.alignment.translation.unwrap();
     assert!((tr - DVec3::new(-d, 0.0, 0.0)).length() < 2e-3, "{tr}");
     assert!(r.summary.cd < 0.01);
+}
+
+/// The point clouds a comparison keeps are the ones its metrics were computed on: on each
+/// asset's surface in the comparison frame, as many as asked, and giving the same metrics again.
+#[test]
+fn kept_point_clouds_are_the_measured_ones() {
+    let t = tempfile::tempdir().unwrap();
+    let (gt, pred) = (
+        cabinet(t.path(), "gt", "revolute", DVec3::ZERO, DVec3::Z),
+        cabinet(
+            t.path(),
+            "pred",
+            "revolute",
+            DVec3::new(0.2, 0.0, 0.0),
+            DVec3::Z,
+        ),
+    );
+    let n = 4_000;
+    let plain = compare(&pred, &gt, &opts(3, n, Normalize::None));
+    assert!(plain.states.iter().all(|s| s.points.is_none()));
+    let mut o = opts(3, n, Normalize::None);
+    o.keep_points = true;
+    let kept = compare(&pred, &gt, &o);
+    assert_eq!(kept.states.len(), 3);
+    for (s, p) in kept.states.iter().zip(&plain.states) {
+        let [pc, gc] = s.points.as_ref().expect("points kept");
+        assert_eq!((pc.len(), gc.len()), (n, n));
+        let again = compare_point_sets(pc, gc, 0.05).unwrap();
+        assert_eq!(again, s.whole);
+        // Keeping them changes nothing measured.
+        assert_eq!(s.whole, p.whole);
+    }
 }
 
 #[test]

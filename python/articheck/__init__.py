@@ -122,10 +122,23 @@ class Report:
     the sweep was skipped (``sweep=False``) or the asset could not be swept.
     """
 
-    __slots__ = ("_data",)
+    __slots__ = ("_data", "_clouds")
 
-    def __init__(self, data: Mapping[str, Any]) -> None:
+    def __init__(
+        self,
+        data: Mapping[str, Any],
+        point_clouds: Optional[List[Tuple[np.ndarray, np.ndarray]]] = None,
+    ) -> None:
         self._data = dict(data)
+        self._clouds = point_clouds
+
+    @property
+    def point_clouds(self) -> Optional[List[Tuple[np.ndarray, np.ndarray]]]:
+        """Per protocol state (as in ``states``), the ``(pred, gt)`` surface points the
+        whole-asset metrics were computed on: float32 arrays of shape ``(points, 3)``, in the
+        comparison frame (after ``normalize`` and ``align``). ``None`` unless ``compare`` was
+        called with ``point_clouds=True``."""
+        return self._clouds
 
     @property
     def asset(self) -> str:
@@ -298,10 +311,23 @@ class Comparison:
     ``articheck compare --format json`` (schema ``articheck.compare/1``; two directories give
     ``articheck.compare-batch/1``), as attributes and whole from :meth:`to_dict`."""
 
-    __slots__ = ("_data",)
+    __slots__ = ("_data", "_clouds")
 
-    def __init__(self, data: Mapping[str, Any]) -> None:
+    def __init__(
+        self,
+        data: Mapping[str, Any],
+        point_clouds: Optional[List[Tuple[np.ndarray, np.ndarray]]] = None,
+    ) -> None:
         self._data = dict(data)
+        self._clouds = point_clouds
+
+    @property
+    def point_clouds(self) -> Optional[List[Tuple[np.ndarray, np.ndarray]]]:
+        """Per protocol state (as in ``states``), the ``(pred, gt)`` surface points the
+        whole-asset metrics were computed on: float32 arrays of shape ``(points, 3)``, in the
+        comparison frame (after ``normalize`` and ``align``). ``None`` unless ``compare`` was
+        called with ``point_clouds=True``."""
+        return self._clouds
 
     def __getattr__(self, name: str) -> Any:
         try:
@@ -337,13 +363,15 @@ def compare(
     normalize: str = "gt",
     seed: int = 0,
     packages: Optional[Mapping[str, PathLike]] = None,
+    point_clouds: bool = False,
 ) -> Comparison:
     """Compare a predicted asset with its ground truth (``articheck compare``): Chamfer
     distance, F-score and joint errors over ``states`` joint states, ``points`` surface points per
     side and state. ``normalize`` is ``"gt"``, ``"per-asset"`` or ``"none"``; ``align`` is
     ``"none"`` or ``"rigid"`` (ICP at state 0). Two directories compare every URDF pair by
-    relative path."""
-    text = _articheck.compare(
+    relative path. With ``point_clouds=True`` (two files only), :attr:`Comparison.point_clouds`
+    holds the points the whole-asset metrics were computed on."""
+    text, clouds = _articheck.compare(
         os.fspath(pred),
         os.fspath(gt),
         states=states,
@@ -354,8 +382,9 @@ def compare(
         normalize=normalize,
         seed=seed,
         packages=_paths(packages),
+        point_clouds=point_clouds,
     )
-    return Comparison(json.loads(text))
+    return Comparison(json.loads(text), clouds)
 
 
 @dataclass(frozen=True)

@@ -56,7 +56,8 @@ def compare(
     normalize: str = "gt",
     seed: int = 0,
     packages: Optional[Mapping[str, str]] = None,
-) -> str: ...
+    point_clouds: bool = False,
+) -> Tuple[str, Optional[List[Tuple[np.ndarray, np.ndarray]]]]: ...
 def load(
     path: str,
     *,

@@ -37,6 +37,31 @@ def test_compare_of_an_asset_with_itself_is_exact(scenarios):
     assert s["cd"] == 0 and s["fscore"] == 1
 
 
+def test_compare_point_clouds_are_the_measured_points(scenarios):
+    import numpy as np
+
+    def mean_nearest(a, b):
+        a, b = a.astype(np.float64), b.astype(np.float64)
+        d2 = (a * a).sum(1)[:, None] - 2 * a @ b.T + (b * b).sum(1)[None, :]
+        return np.sqrt(np.maximum(d2.min(1), 0)).mean()
+
+    pred = scenarios / "door_wrong_sign" / "door_wrong_sign.urdf"
+    gt = scenarios / "cabinet_door" / "cabinet_door.urdf"
+    flags = dict(states=3, points=3000, part_points=500, seed=2)
+    plain = articheck.compare(pred, gt, **flags)
+    assert plain.point_clouds is None
+    got = articheck.compare(pred, gt, point_clouds=True, **flags)
+    assert got.to_dict() == plain.to_dict()
+    assert len(got.point_clouds) == 3
+    for state, (p, g) in zip(got.states, got.point_clouds):
+        assert p.shape == g.shape == (3000, 3) and p.dtype == np.float32
+        # The report's accuracy and completeness are the mean nearest distances of these points.
+        assert mean_nearest(p, g) == pytest.approx(state["whole"]["accuracy"], rel=1e-6, abs=1e-9)
+        assert mean_nearest(g, p) == pytest.approx(state["whole"]["completeness"], rel=1e-6, abs=1e-9)
+    with pytest.raises(ValueError, match="point_clouds"):
+        articheck.compare(scenarios, scenarios, point_clouds=True)
+
+
 def test_compare_errors(tmp_path, scenarios):
     a = scenarios / "cabinet_drawer" / "cabinet_drawer.urdf"
     with pytest.raises(FileNotFoundError):

@@ -134,11 +134,17 @@ pub fn compare_surfaces(
     seed: u64,
     threshold: f64,
 ) -> Result<PointMetrics, NearestError> {
+    let [p, g] = sample_pair(pred, gt, n, seed);
+    compare_point_sets(&p, &g, threshold)
+}
+
+/// The `[pred, gt]` point sets [`compare_surfaces`] compares.
+pub fn sample_pair(pred: &TriMesh, gt: &TriMesh, n: usize, seed: u64) -> [Vec<Vec3>; 2] {
     let (p, g) = rayon::join(
         || SurfaceSampler::new(pred).sample(n, seed),
         || SurfaceSampler::new(gt).sample(n, seed),
     );
-    compare_point_sets(&p, &g, threshold)
+    [p, g]
 }
 
 #[cfg(test)]

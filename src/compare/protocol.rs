@@ -23,7 +23,7 @@
 //! Means over states are plain means of the per-state numbers (the papers average per state).
 
 use crate::compare::articulated::{Articulated, ArticulatedError, MovableJoint};
-use crate::compare::chamfer::{PointMetrics, compare_surfaces};
+use crate::compare::chamfer::{PointMetrics, compare_point_sets, compare_surfaces, sample_pair};
 use crate::compare::correspondence::{Correspondence, angle_difference, correspond};
 use crate::compare::frame::Frame;
 use crate::compare::joint_error::{JointKind, RangeError, joint_errors};
@@ -62,6 +62,11 @@ pub struct CompareOptions {
     pub align: Align,
     pub normalize: Normalize,
     pub seed: u64,
+    /// Keep each protocol state's sampled whole-asset point clouds
+    /// ([`StateResult::points`]; the Python package returns them as arrays).
+    /// Not an option of the measurement, so not in the report.
+    #[serde(skip)]
+    pub keep_points: bool,
 }
 
 impl Default for CompareOptions {
@@ -74,6 +79,7 @@ impl Default for CompareOptions {
             align: Align::None,
             normalize: Normalize::Gt,
             seed: 0,
+            keep_points: false,
         }
     }
 }
@@ -134,6 +140,11 @@ pub struct StateResult {
     pub gt_values: Vec<(String, f64)>,
     pub whole: PointMetrics,
     pub parts: Vec<PartState>,
+    /// `[pred, gt]` points the whole-asset metrics were computed on, in the
+    /// comparison frame (after normalisation and alignment), when
+    /// [`CompareOptions::keep_points`] asks for them.
+    #[serde(skip)]
+    pub points: Option<[Vec<glam::Vec3>; 2]>,
 }
 
 /// Means over states of the per-state point metrics.
@@ -566,20 +577,21 @@ impl Ctx<'_, '_> {
             let p_raw = self.p.whole_mesh(&pq[s]);
             let g_raw = self.g.whole_mesh(&gq[s]);
             let (pf, gf) = self.frames(&p_raw, &g_raw);
-            let whole = compare_surfaces(
+            let clouds = sample_pair(
                 &pf.mesh(&p_raw),
                 &gf.mesh(&g_raw),
                 self.o.points,
                 self.o.seed,
-                self.o.threshold,
-            )
-            .map_err(|e| match e {
-                NearestError::EmptyTargets => CompareError::EmptySurface {
-                    state: s,
-                    gt: g_raw.area() <= 0.0,
+            );
+            let whole = compare_point_sets(&clouds[0], &clouds[1], self.o.threshold).map_err(
+                |e| match e {
+                    NearestError::EmptyTargets => CompareError::EmptySurface {
+                        state: s,
+                        gt: g_raw.area() <= 0.0,
+                    },
+                    e => CompareError::Nearest(e),
                 },
-                e => CompareError::Nearest(e),
-            })?;
+            )?;
             let parts = self
                 .pairs
                 .iter()
@@ -620,6 +632,7 @@ impl Ctx<'_, '_> {
                 gt_values: values(g_sched, self.g),
                 whole,
                 parts,
+                points: self.o.keep_points.then_some(clouds),
             });
         }
         Ok(out)
