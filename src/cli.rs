@@ -877,23 +877,17 @@ fn calibrate(args: CalibrateArgs) -> i32 {
         depth: args.depth,
         ..Default::default()
     };
-    let Some(report) = crate::sweep::sweep_asset(&asset, &options) else {
-        eprintln!(
-            "articheck: {}: nothing to sweep (no kinematic tree or no geometry)\n  hint: `articheck check` explains why",
-            args.urdf.display()
-        );
-        return EXIT_FAIL;
-    };
-    let edits = calibrate::plan(&report, args.margin);
-    let continuous = if args.limit_continuous {
-        crate::sweep::limit_continuous::plan(&report, args.margin)
-    } else {
-        Vec::new()
-    };
-    let patched = match calibrate::patch(&text, &edits)
-        .and_then(|p| crate::sweep::limit_continuous::patch(&p, &continuous))
-    {
-        Ok(p) => p,
+    let calibrated =
+        calibrate::calibrate_text(&asset, &text, &options, args.margin, args.limit_continuous);
+    let (patched, edits, continuous) = match calibrated {
+        Ok(c) => (c.text, c.edits, c.continuous),
+        Err(e @ calibrate::CalibrateError::NothingToSweep) => {
+            eprintln!(
+                "articheck: {}: {e}\n  hint: `articheck check` explains why",
+                args.urdf.display()
+            );
+            return EXIT_FAIL;
+        }
         Err(e) => {
             eprintln!("articheck: {}: {e}", args.urdf.display());
             return EXIT_FAIL;

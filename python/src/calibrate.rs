@@ -64,16 +64,8 @@ pub fn calibrate(
     }
     let outcome = py.detach(|| {
         let asset = Asset::from_bytes(&path, text.as_bytes(), &load);
-        let Some(report) = articheck::sweep::sweep_asset(&asset, &sweep) else {
-            let (c, m) = unusable(
-                &asset,
-                "nothing to sweep (no kinematic tree or no geometry)",
-            );
-            return Outcome::Unusable(c, m);
-        };
-        let edits = plan::plan(&report, margin);
-        let patched = match plan::patch(&text, &edits) {
-            Ok(p) => p,
+        let (patched, edits) = match plan::calibrate_text(&asset, &text, &sweep, margin, false) {
+            Ok(c) => (c.text, c.edits),
             Err(e) => {
                 let (c, m) = unusable(&asset, &e.to_string());
                 return Outcome::Unusable(c, m);

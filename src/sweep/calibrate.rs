@@ -166,3 +166,59 @@ mod tests {
         );
     }
 }
+
+/// What `calibrate` makes of one URDF: the new text and the edits in it.
+pub struct Calibrated {
+    pub text: String,
+    pub edits: Vec<LimitEdit>,
+    /// Limits given to continuous joints (`--limit-continuous`).
+    pub continuous: Vec<super::limit_continuous::ContinuousEdit>,
+}
+
+/// Why `calibrate` wrote nothing.
+#[derive(Debug)]
+pub enum CalibrateError {
+    /// No kinematic tree or no geometry.
+    NothingToSweep,
+    Patch(PatchError),
+}
+
+impl std::fmt::Display for CalibrateError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CalibrateError::NothingToSweep => {
+                f.write_str("nothing to sweep (no kinematic tree or no geometry)")
+            }
+            CalibrateError::Patch(e) => e.fmt(f),
+        }
+    }
+}
+
+/// Sweeps `asset` (loaded from `text`) and narrows each limit to its collision-free range
+/// ([`plan`], `margin` inside the contact), and with `limit_continuous` bounds the continuous
+/// joints that meet something; every other byte of `text` stays as it was. The CLI's
+/// `calibrate` and the Python package's both run this.
+pub fn calibrate_text(
+    asset: &crate::model::Asset,
+    text: &str,
+    options: &super::SweepOptions,
+    margin: Option<f64>,
+    limit_continuous: bool,
+) -> Result<Calibrated, CalibrateError> {
+    use super::limit_continuous as lc;
+    let report = super::sweep_asset(asset, options).ok_or(CalibrateError::NothingToSweep)?;
+    let edits = plan(&report, margin);
+    let continuous = if limit_continuous {
+        lc::plan(&report, margin)
+    } else {
+        Vec::new()
+    };
+    let text = patch(text, &edits)
+        .and_then(|p| lc::patch(&p, &continuous))
+        .map_err(CalibrateError::Patch)?;
+    Ok(Calibrated {
+        text,
+        edits,
+        continuous,
+    })
+}
