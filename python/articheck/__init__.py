@@ -122,23 +122,10 @@ class Report:
     the sweep was skipped (``sweep=False``) or the asset could not be swept.
     """
 
-    __slots__ = ("_data", "_clouds")
+    __slots__ = ("_data",)
 
-    def __init__(
-        self,
-        data: Mapping[str, Any],
-        point_clouds: Optional[List[Tuple[np.ndarray, np.ndarray]]] = None,
-    ) -> None:
+    def __init__(self, data: Mapping[str, Any]) -> None:
         self._data = dict(data)
-        self._clouds = point_clouds
-
-    @property
-    def point_clouds(self) -> Optional[List[Tuple[np.ndarray, np.ndarray]]]:
-        """Per protocol state (as in ``states``), the ``(pred, gt)`` surface points the
-        whole-asset metrics were computed on: float32 arrays of shape ``(points, 3)``, in the
-        comparison frame (after ``normalize`` and ``align``). ``None`` unless ``compare`` was
-        called with ``point_clouds=True``."""
-        return self._clouds
 
     @property
     def asset(self) -> str:

@@ -152,37 +152,21 @@ pub(crate) mod fixtures {
     use glam::Vec3;
     use rapier3d::parry::shape::TriMesh;
 
-    /// An axis-aligned box as 12 triangles, each face doubled when `doubled`
-    /// (both windings), without its +z face when `open`.
+    /// The box from `lo` to `hi` (the URDF `<box>` primitive, moved), each face doubled
+    /// when `doubled` (both windings, as PartNet ships them), without its +z face when `open`.
     pub(crate) fn cuboid(lo: Vec3, hi: Vec3, doubled: bool, open: bool) -> TriMesh {
-        let v: Vec<Vec3> = (0..8)
-            .map(|i| {
-                Vec3::new(
-                    if i & 1 == 0 { lo.x } else { hi.x },
-                    if i & 2 == 0 { lo.y } else { hi.y },
-                    if i & 4 == 0 { lo.z } else { hi.z },
-                )
-            })
+        let b = crate::mesh::primitive::cuboid(hi - lo);
+        let v: Vec<Vec3> = b.vertices.iter().map(|p| *p + (lo + hi) * 0.5).collect();
+        let top = |t: &[u32; 3]| t.iter().all(|&i| b.vertices[i as usize].z > 0.0);
+        let mut f: Vec<[u32; 3]> = b
+            .triangles
+            .iter()
+            .filter(|t| !(open && top(t)))
+            .copied()
             .collect();
-        let quads = [
-            [0, 2, 3, 1], // -z
-            [4, 5, 7, 6], // +z
-            [0, 1, 5, 4], // -y
-            [2, 6, 7, 3], // +y
-            [0, 4, 6, 2], // -x
-            [1, 3, 7, 5], // +x
-        ];
-        let mut f = Vec::new();
-        for (k, q) in quads.iter().enumerate() {
-            if open && k == 1 {
-                continue;
-            }
-            f.push([q[0], q[1], q[2]]);
-            f.push([q[0], q[2], q[3]]);
-            if doubled {
-                f.push([q[0], q[2], q[1]]);
-                f.push([q[0], q[3], q[2]]);
-            }
+        if doubled {
+            let flipped: Vec<[u32; 3]> = f.iter().map(|t| [t[0], t[2], t[1]]).collect();
+            f.extend(flipped);
         }
         TriMesh::new(v, f).unwrap()
     }
