@@ -195,10 +195,10 @@ pub struct SimArgs {
     #[arg(long)]
     pub all_pairs: bool,
     /// Settle duration (s).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = crate::sim::settle::SettleOptions::default().duration)]
     pub settle_seconds: f64,
     /// Simulation steps per second.
-    #[arg(long, default_value_t = 240.0)]
+    #[arg(long, default_value_t = crate::sim::settle::SettleOptions::default().rate)]
     pub rate: f64,
 }
 
@@ -232,6 +232,28 @@ pub struct SimulateArgs {
 }
 
 impl SimArgs {
+    /// The flags given values other than their defaults.
+    fn changed(&self) -> Vec<&'static str> {
+        let d = crate::sim::SimOptions::default();
+        let mut out = Vec::new();
+        if self.density != d.density {
+            out.push("--density");
+        }
+        if self.floating {
+            out.push("--floating");
+        }
+        if self.all_pairs {
+            out.push("--all-pairs");
+        }
+        if self.settle_seconds != d.settle.duration {
+            out.push("--settle-seconds");
+        }
+        if self.rate != d.settle.rate {
+            out.push("--rate");
+        }
+        out
+    }
+
     fn options(&self, pose: Vec<(String, f64)>) -> Result<crate::sim::SimOptions, String> {
         let positive = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
@@ -646,6 +668,15 @@ fn check(args: CheckArgs) -> i32 {
             ..Default::default()
         }),
         simulate: match args.simulate.then(|| args.sim.options(Vec::new())) {
+            None if !args.sim.changed().is_empty() => {
+                let flags = args.sim.changed();
+                let verb = if flags.len() == 1 { "acts" } else { "act" };
+                eprintln!(
+                    "articheck: {} {verb} on the dynamics stage only\n  hint: add --simulate",
+                    flags.join(", ")
+                );
+                return EXIT_USAGE;
+            }
             None => None,
             Some(Ok(o)) => Some(o),
             Some(Err(e)) => {

@@ -282,3 +282,37 @@ fn the_cli_writes_a_trace_with_a_header_and_one_row_per_step() {
     assert_eq!(mp["source"], "declared");
     assert_eq!(mp["inertia"].as_array().unwrap().len(), 3);
 }
+
+/// The dynamics flags on `check` act only with `--simulate`: alone they are a usage error that
+/// says what to add, not flags that silently do nothing.
+#[test]
+fn check_refuses_dynamics_flags_without_simulate() {
+    let (_tmp, dir) = generated();
+    let urdf = dir.join("dynamics/pendulum/pendulum.urdf");
+    let check = |extra: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_articheck"))
+            .args([
+                "check",
+                urdf.to_str().unwrap(),
+                "--no-sweep",
+                "--format",
+                "json",
+            ])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let alone = check(&["--floating", "--rate", "120"]);
+    let err = String::from_utf8_lossy(&alone.stderr);
+    assert_eq!(alone.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--floating, --rate act on the dynamics stage only"),
+        "{err}"
+    );
+    assert!(err.contains("hint: add --simulate"), "{err}");
+    let with = check(&["--floating", "--simulate", "--settle-seconds", "0.1"]);
+    let doc: Value = serde_json::from_slice(&with.stdout).unwrap();
+    assert!(doc["assets"][0]["dynamics"].is_object(), "{doc}");
+    // A flag at its default changes nothing, so it is no error.
+    assert_eq!(check(&["--rate", "240"]).status.code(), Some(0));
+}

@@ -90,20 +90,17 @@ fn mesh_filenames(text: &str) -> Vec<String> {
     out
 }
 
-/// The settings that change a result (tool version, sweep, gate, sandbox).
-/// `--resume` re-checks an asset whose stored result was made under others.
+/// The settings that change a result (tool version, every stage's options, gate, sandbox,
+/// limits). `--resume` re-checks an asset whose stored result was made under others.
 /// `--package` mappings are not part of it: they are covered by the mesh bytes.
 pub fn config_fingerprint(options: &CheckOptions) -> String {
-    let sweep = match &options.sweep {
-        None => "no-sweep".to_string(),
-        Some(s) => format!(
-            "sweep tol={:?} step={:?} max={} skip_adjacent={}",
-            s.tolerance, s.step, s.max_samples, s.skip_adjacent
-        ),
-    };
+    // Each stage's options whole (Debug), so that a new option cannot be left out of it.
     let text = format!(
-        "articheck {} | {sweep} | fail_at={} | sandbox={} | root={:?} | {:?}",
+        "articheck {} | sweep={:?} | snap={:?} | simulate={:?} | fail_at={} | sandbox={} | root={:?} | {:?}",
         env!("CARGO_PKG_VERSION"),
+        options.sweep,
+        options.snap,
+        options.simulate,
         options.gate.fail_at.name(),
         options.load.sandbox,
         options.load.asset_root,
@@ -115,6 +112,30 @@ pub fn config_fingerprint(options: &CheckOptions) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_stage_option_changes_the_fingerprint() {
+        let base = CheckOptions {
+            sweep: Some(crate::sweep::SweepOptions::default()),
+            ..Default::default()
+        };
+        let f = config_fingerprint;
+        let mut with_graze = base.clone();
+        with_graze.sweep.as_mut().unwrap().graze = Some(0.01);
+        let mut simulated = base.clone();
+        simulated.simulate = Some(crate::sim::SimOptions::default());
+        let mut floating = simulated.clone();
+        floating.simulate.as_mut().unwrap().build.floating = true;
+        let mut no_sweep = base.clone();
+        no_sweep.sweep = None;
+        let all = [&base, &with_graze, &simulated, &floating, &no_sweep].map(f);
+        for i in 0..all.len() {
+            for j in 0..i {
+                assert_ne!(all[i], all[j], "options {i} and {j}");
+            }
+        }
+        assert_eq!(f(&base), f(&base.clone()));
+    }
 
     #[test]
     fn follows_gltf_buffers_but_not_materials() {
