@@ -1,29 +1,33 @@
-//! Which side of a face is its part's material, decided by ray parity.
+//! Which side of a face is its part's material.
 //!
 //! A point leaving a solid through its surface crosses a face just as a point
 //! entering it does; only the second is a penetration. PartNet parts carry no
 //! usable orientation (every face is doubled, one per side, for two-sided
-//! rendering), so the side is decided from the geometry: rays leave the face
-//! on each side, and a side is inside the part when every ray from it crosses
-//! the part's surface an odd number of times.
+//! rendering, and the kept side's winding is arbitrary), so it is rebuilt:
 //!
-//! * A face with one side inside and the other outside on all rays bounds a
-//!   solid (closed, or closed up to cracks no ray went through).
-//! * A face where neither side is inside (a lone sheet, a double-sided panel
-//!   with no thickness), or where the rays disagree, is a sheet: crossing it
-//!   either way counts.
-//! * The solid side must also be thin: its first crossing within
-//!   [`MAX_THICKNESS`] of the part's size on every ray. The single-sheet
-//!   walls of a box open on one side look solid from inside (rays across the
-//!   cavity hit the far wall) but their "material" is the whole cavity: they
-//!   are sheets, so a drawer pushed through the back wall is seen. A bulky
-//!   closed part gets sheets too, which only costs the exit rule there.
+//! 1. Corners are welded by position and coincident faces are one face.
+//! 2. Windings are made consistent across every edge that exactly two faces
+//!    share, face to face; an edge with one face (a rim or a crack) or three
+//!    and more (a T-junction, an internal panel) stops it. What one
+//!    propagation reaches is a patch.
+//! 3. A patch is *closed* when its vector area (the sum of its faces' area
+//!    vectors, zero for a closed surface) is under [`OPEN_SHARE`] of its
+//!    area: closed up to cracks and small holes. Its signed volume then says
+//!    which winding points out. PartNet bodies and panels come out closed
+//!    (the shared microwave's body: 93 % of its area in one patch with a
+//!    vector area of 0.3 % of it); internal panels and lone sheets do not.
+//! 4. The faces of closed patches bound a solid ([`OUTWARD`] or [`INWARD`]
+//!    for a face's own winding); every other face is a [`SHEET`], crossed
+//!    either way. A box of single sheets open on one side (a cabinet body
+//!    with no thickness) has a vector area of one side in five: sheets, so a
+//!    drawer pushed through its back is seen, and its cavity is not solid.
 //!
-//! Coincident faces (the doubled ones) and faces sharing the edge a ray passes
-//! through are one crossing: hits at the same distance count once.
+//! Unlike ray parity, this does not depend on what lies inside the part:
+//! internal panels, which make rays cross an even number of times from
+//! inside (28 % of the shared microwave body's faces), are their own patches.
 
-use glam::DVec3;
-use rapier3d::parry::query::Ray;
+use crate::fxhash::FxHashMap;
+use glam::{DVec3, Vec3};
 use rapier3d::parry::shape::TriMesh;
 
 /// The normal points out of the part's material.
@@ -33,118 +37,176 @@ pub const INWARD: i8 = -1;
 /// No side is the part's material.
 pub const SHEET: i8 = 0;
 
-/// Spread of the rays about the normal (tangent of the half-angle): wide
-/// enough that rays into an open cavity reach both its opening and its walls.
-const SPREAD: f64 = 0.6;
+/// Largest vector area of a closed patch, as a share of its area: a box
+/// missing one of its six faces scores 0.2, a long tube with open ends 0.
+pub const OPEN_SHARE: f64 = 0.05;
 
-/// Thickest material a face may bound, as a fraction of its part's size: the
-/// walls, panels and rims of real parts are thin; a box open on one side, made
-/// of single sheets, has rays from its walls cross the cavity to the far wall
-/// (an odd count, as from inside a solid), and this is what tells it apart.
-pub const MAX_THICKNESS: f64 = 0.25;
-
-/// The material side of each face of `faces` (a part of `part`, in the same
-/// frame), as [`OUTWARD`], [`INWARD`] or [`SHEET`].
+/// The material side of each face of `faces` (a part of `part`: the same
+/// corner positions, in the same frame), as [`OUTWARD`], [`INWARD`] or
+/// [`SHEET`].
 pub fn sides(faces: &TriMesh, part: &TriMesh) -> Vec<i8> {
-    let aabb = part.local_aabb();
-    let size = (aabb.maxs - aabb.mins).length() as f64;
-    let eps = 1e-6 * size.max(f64::MIN_POSITIVE);
+    let solids = Solids::new(part);
     (0..faces.num_triangles() as u32)
-        .map(|f| side(corners(faces, f), part, eps, MAX_THICKNESS * size))
+        .map(|f| {
+            let t = faces.triangle(f);
+            solids.side([t.a, t.b, t.c])
+        })
         .collect()
 }
 
-fn corners(m: &TriMesh, f: u32) -> [DVec3; 3] {
-    let t = m.triangle(f);
-    [t.a, t.b, t.c].map(|p| p.as_dvec3())
+type Key = (u32, u32, u32);
+
+fn key(p: Vec3) -> Key {
+    (p.x.to_bits(), p.y.to_bits(), p.z.to_bits())
 }
 
-/// The material side of the face with corners `c`, by rays against `part`;
-/// a solid side must end within `thickness`.
-fn side(c: [DVec3; 3], part: &TriMesh, eps: f64, thickness: f64) -> i8 {
-    let n = (c[1] - c[0]).cross(c[2] - c[0]).normalize_or_zero();
-    if n == DVec3::ZERO {
-        return SHEET;
-    }
-    let centre = (c[0] + c[1] + c[2]) / 3.0;
-    let inside = |s: f64| -> Option<bool> {
-        let hits = directions(n * s).map(|d| crossings(part, centre + n * (s * eps), d, eps));
-        let odd = hits.iter().all(|h| h.count % 2 == 1);
-        let even = hits.iter().all(|h| h.count % 2 == 0);
-        let thin = hits.iter().all(|h| h.first <= thickness);
-        (even || (odd && thin)).then_some(odd)
-    };
-    match (inside(1.0), inside(-1.0)) {
-        (Some(false), Some(true)) => OUTWARD,
-        (Some(true), Some(false)) => INWARD,
-        _ => SHEET,
-    }
+/// A part's faces, welded, deduplicated and wound outwards where they close.
+struct Solids {
+    ids: FxHashMap<Key, u32>,
+    /// Sorted corner ids to the unique face.
+    face: FxHashMap<[u32; 3], usize>,
+    /// Each unique face's corners, wound outwards when `solid`.
+    wound: Vec<[u32; 3]>,
+    solid: Vec<bool>,
 }
 
-/// Five directions about `n`: `n` and four tilted by [`SPREAD`].
-fn directions(n: DVec3) -> [DVec3; 5] {
-    let (u, v) = n.any_orthonormal_pair();
-    [
-        n,
-        (n + u * SPREAD).normalize(),
-        (n - u * SPREAD).normalize(),
-        (n + v * SPREAD).normalize(),
-        (n - v * SPREAD).normalize(),
-    ]
-}
-
-/// What a ray met: how many crossings (hits within `eps` of each other are
-/// one) and how far the first was.
-struct Hits {
-    count: usize,
-    first: f64,
-}
-
-/// The crossings of `part`'s surface by the ray from `o` along `d`.
-fn crossings(part: &TriMesh, o: DVec3, d: DVec3, eps: f64) -> Hits {
-    let ray = Ray::new(o.as_vec3(), d.as_vec3());
-    let mut ts: Vec<f64> = part
-        .bvh()
-        .leaves(|node| node.cast_ray(&ray, f32::MAX) < f32::MAX)
-        .filter_map(|i| {
-            let t = part.triangle(i);
-            hit(o, d, [t.a, t.b, t.c].map(|p| p.as_dvec3()))
-        })
-        .filter(|&t| t > 0.0)
-        .collect();
-    ts.sort_by(f64::total_cmp);
-    let mut count = 0;
-    let mut last = f64::NEG_INFINITY;
-    for &t in &ts {
-        if t - last > eps {
-            count += 1;
+impl Solids {
+    fn new(part: &TriMesh) -> Solids {
+        let mut ids: FxHashMap<Key, u32> = FxHashMap::default();
+        let mut points: Vec<DVec3> = Vec::new();
+        let mut face: FxHashMap<[u32; 3], usize> = FxHashMap::default();
+        let mut wound: Vec<[u32; 3]> = Vec::new();
+        for f in 0..part.num_triangles() as u32 {
+            let t = part.triangle(f);
+            let c = [t.a, t.b, t.c].map(|p| {
+                *ids.entry(key(p)).or_insert_with(|| {
+                    points.push(p.as_dvec3());
+                    points.len() as u32 - 1
+                })
+            });
+            if c[0] == c[1] || c[1] == c[2] || c[0] == c[2] {
+                continue;
+            }
+            let next = wound.len();
+            face.entry(sorted(c)).or_insert_with(|| {
+                wound.push(c);
+                next
+            });
         }
-        last = t;
+        let mut edges: FxHashMap<(u32, u32), Vec<usize>> = FxHashMap::default();
+        for (i, c) in wound.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (c[k], c[(k + 1) % 3]);
+                edges.entry((a.min(b), a.max(b))).or_default().push(i);
+            }
+        }
+        // Propagate windings patch by patch.
+        let mut patch = vec![usize::MAX; wound.len()];
+        let mut patches: Vec<Vec<usize>> = Vec::new();
+        for seed in 0..wound.len() {
+            if patch[seed] != usize::MAX {
+                continue;
+            }
+            let id = patches.len();
+            patch[seed] = id;
+            let mut members = vec![seed];
+            let mut next = 0;
+            while next < members.len() {
+                let i = members[next];
+                next += 1;
+                let c = wound[i];
+                for k in 0..3 {
+                    let (a, b) = (c[k], c[(k + 1) % 3]);
+                    let shared = &edges[&(a.min(b), a.max(b))];
+                    if shared.len() != 2 {
+                        continue;
+                    }
+                    let j = if shared[0] == i { shared[1] } else { shared[0] };
+                    if patch[j] != usize::MAX {
+                        continue;
+                    }
+                    // A consistent neighbour runs the shared edge the other way.
+                    if runs(wound[j], a, b) {
+                        wound[j].swap(1, 2);
+                    }
+                    patch[j] = id;
+                    members.push(j);
+                }
+            }
+            patches.push(members);
+        }
+        let mut solid = vec![false; wound.len()];
+        for members in &patches {
+            let tri = |i: usize| wound[i].map(|v| points[v as usize]);
+            let cross = |t: [DVec3; 3]| (t[1] - t[0]).cross(t[2] - t[0]);
+            let (mut vector, mut area, mut centre) = (DVec3::ZERO, 0.0, DVec3::ZERO);
+            for &i in members {
+                let t = tri(i);
+                let n = cross(t);
+                vector += n * 0.5;
+                area += 0.5 * n.length();
+                centre += (t[0] + t[1] + t[2]) / 3.0 * (0.5 * n.length());
+            }
+            if area <= 0.0 || vector.length() > OPEN_SHARE * area {
+                continue;
+            }
+            let centre = centre / area;
+            let volume: f64 = members
+                .iter()
+                .map(|&i| {
+                    let t = tri(i);
+                    (t[0] - centre).dot(cross(t)) / 6.0
+                })
+                .sum();
+            if volume == 0.0 {
+                continue;
+            }
+            for &i in members {
+                if volume < 0.0 {
+                    wound[i].swap(1, 2);
+                }
+                solid[i] = true;
+            }
+        }
+        Solids {
+            ids,
+            face,
+            wound,
+            solid,
+        }
     }
-    Hits {
-        count,
-        first: ts.first().copied().unwrap_or(f64::INFINITY),
+
+    /// The material side of the face with these corners, for its winding.
+    fn side(&self, corners: [Vec3; 3]) -> i8 {
+        let Some(c) = corners
+            .iter()
+            .map(|p| self.ids.get(&key(*p)).copied())
+            .collect::<Option<Vec<u32>>>()
+        else {
+            return SHEET;
+        };
+        let c = [c[0], c[1], c[2]];
+        match self.face.get(&sorted(c)) {
+            Some(&u) if self.solid[u] => {
+                if runs(self.wound[u], c[0], c[1]) {
+                    OUTWARD
+                } else {
+                    INWARD
+                }
+            }
+            _ => SHEET,
+        }
     }
 }
 
-/// Ray–triangle intersection distance (Möller–Trumbore), edges included.
-fn hit(o: DVec3, d: DVec3, c: [DVec3; 3]) -> Option<f64> {
-    let (e1, e2) = (c[1] - c[0], c[2] - c[0]);
-    let p = d.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() < 1e-300 {
-        return None;
-    }
-    let inv = 1.0 / det;
-    let s = o - c[0];
-    let u = s.dot(p) * inv;
-    let q = s.cross(e1);
-    let v = d.dot(q) * inv;
-    let tol = 1e-12;
-    if u < -tol || v < -tol || u + v > 1.0 + tol {
-        return None;
-    }
-    Some(e2.dot(q) * inv)
+fn sorted(mut c: [u32; 3]) -> [u32; 3] {
+    c.sort_unstable();
+    c
+}
+
+/// Whether the face with corners `c` (in winding order) runs from `a` to `b`.
+fn runs(c: [u32; 3], a: u32, b: u32) -> bool {
+    (0..3).any(|k| c[k] == a && c[(k + 1) % 3] == b)
 }
 
 #[cfg(test)]
@@ -185,11 +247,6 @@ mod tests {
         for (f, side) in s.iter().enumerate() {
             let t = m.triangle(f as u32);
             let n = (t.b - t.a).cross(t.c - t.a);
-            if n.z.abs() < 0.5 * n.length() {
-                // The rims: material 1 or 0.5 deep, thicker than a quarter of the part.
-                assert_eq!(*side, SHEET, "face {f}");
-                continue;
-            }
             // Doubled faces: each winding gets the side its own normal gives.
             let centre = (t.a + t.b + t.c) / 3.0;
             let outward = (centre - Vec3::new(0.5, 0.25, 0.05)).dot(n) > 0.0;
