@@ -160,3 +160,89 @@ fn every_analytic_scenario_matches_its_truth_at_a_tolerance_of_1e_5_diagonal() {
 fn every_analytic_scenario_matches_its_truth_with_an_eight_times_finer_step() {
     all_scenarios_match(Some(0.25), None);
 }
+
+/// A door resting flush against a wall, its hinge axis `e` outside its edge (inside the wall):
+/// opening by θ sinks the door's front edge e·(1 − cos θ) into the wall, so the deepest point
+/// at the limit π/2 is exactly `e` deep. `--depth` must measure that depth and class it against
+/// the graze depth (1 % of the door's diagonal): a 2 mm offset grazes, a 4 cm one passes through.
+#[test]
+fn a_hinge_axis_offset_into_the_wall_digs_the_door_edge_in_as_deep_as_the_offset() {
+    use articheck::scenario::builder::{AssetSpec, Cuboid, JointSpec};
+    use articheck::sweep::ContactClass;
+    use glam::DVec3;
+    let (w, t, h) = (0.8f64, 0.04f64, 1.0f64);
+    // The asset's diagonal at rest (wall and door), which the default tolerance scales with.
+    let diag = DVec3::new(w + 0.2, h, t + 0.6).length();
+    let tmp = tempfile::tempdir().unwrap();
+    for (e, class) in [
+        (0.002, ContactClass::Graze),
+        (0.04, ContactClass::PassesThrough),
+    ] {
+        let mut spec = AssetSpec {
+            name: "offset_hinge".into(),
+            ..Default::default()
+        };
+        // The wall beside the door's hinge edge (x < 0), reaching well in front of it.
+        spec.link(
+            "wall",
+            vec![Cuboid::new(
+                DVec3::new(-0.2, 0.0, -0.3),
+                DVec3::new(0.0, h, t + 0.3),
+            )],
+        );
+        // The door (x from 0 to w, z from 0 to t) in the frame of its axis at x = −e on its
+        // front face; it opens towards +z.
+        spec.link(
+            "door",
+            vec![Cuboid::new(
+                DVec3::new(e, 0.0, -t),
+                DVec3::new(w + e, h, 0.0),
+            )],
+        );
+        spec.joint(
+            JointSpec::new("hinge", "revolute", "wall", "door")
+                .at(DVec3::new(-e, 0.0, t))
+                .axis(DVec3::new(0.0, -1.0, 0.0))
+                .limits(0.0, std::f64::consts::FRAC_PI_2),
+        );
+        let urdf = spec
+            .write(&tmp.path().join(format!("e{e}")), &serde_json::json!({}))
+            .unwrap();
+        let options = CheckOptions {
+            sweep: Some(SweepOptions {
+                depth: true,
+                ..Default::default()
+            }),
+            ..Default::default()
+        };
+        let report = check_file(&urdf, &options);
+        let sweep = report.sweep.as_ref().expect("swept");
+        let s = sweep.sweeps.iter().find(|s| s.joint == "hinge").unwrap();
+        let pen = &s.penetration.as_ref().expect("depth measured").upper;
+        let class_got = s.contact_class.as_ref().unwrap().upper;
+        assert_eq!(class_got, class, "e = {e}: {pen:?}");
+        // The tolerance (5e-4 of the diagonal) is what a contact must exceed; the depth
+        // itself is the corner's, sampled on the door's corners.
+        let tol = articheck::sweep::DEFAULT_TOLERANCE * diag;
+        assert!(
+            (pen.max_depth - e).abs() <= tol,
+            "e = {e}: max depth {} (tolerance {tol})",
+            pen.max_depth
+        );
+        assert!((pen.depth_at_limit - e).abs() <= tol, "{pen:?}");
+        let q_at_max = pen.q_at_max.unwrap();
+        assert!(
+            (q_at_max - std::f64::consts::FRAC_PI_2).abs() < 1e-6,
+            "{q_at_max}"
+        );
+        // The contact is reported once the edge is deeper than the tolerance, and within
+        // another tolerance of it (the resting pair is tested on a copy eroded by the
+        // tolerance along the corner's normals, not on the corner itself).
+        let first = s.first_contact.upper.as_ref().expect("a contact").q;
+        let depth_there = e * (1.0 - first.cos());
+        assert!(
+            depth_there >= tol * 0.999 && depth_there <= 2.0 * tol,
+            "e = {e}: first contact at {first}, {depth_there} deep (tolerance {tol})"
+        );
+    }
+}

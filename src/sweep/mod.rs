@@ -885,8 +885,17 @@ impl JointContext<'_> {
         }
         samples.sort_by(|x, y| ((x - qc) * dir).total_cmp(&((y - qc) * dir)));
         let mut prev: Option<(f64, f64)> = None;
+        // Faces are searched `reach` past each point, enough to class the contact; a
+        // depth that fills it is measured again farther out, so that a part passing
+        // through reads its true depth (up to the moving part's size), not the reach.
+        let deepest = self.moving_diagonal(&self.kin.moving_links(ji)).max(reach);
         for q in samples {
-            let (d, pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), reach);
+            let (mut d, mut pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), reach);
+            let mut r = reach;
+            while d >= r - tol && r < deepest {
+                r = (4.0 * r).min(deepest);
+                (d, pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), r);
+            }
             let depth = d / scale;
             out.profile.push([q, depth]);
             if q == limit {
