@@ -246,3 +246,93 @@ fn a_hinge_axis_offset_into_the_wall_digs_the_door_edge_in_as_deep_as_the_offset
         );
     }
 }
+
+/// A drawer (front at z = 0, x from a to a + w) behind a door hinged at x = 0, its back face
+/// g in front of the drawer. Closed, the door stops the drawer after g; opened by θ, the
+/// door's back face over the drawer's near edge x = a is at z = g + a·tan θ, so the drawer
+/// reaches its limit s once θ ≥ atan((s − g) / a). The sweep names the door's joint and finds
+/// that angle.
+#[test]
+fn a_drawer_behind_a_door_opens_once_the_door_is_past_the_closed_form_angle() {
+    use articheck::scenario::builder::{AssetSpec, Cuboid, JointSpec};
+    use articheck::sweep::Status;
+    use glam::DVec3;
+    let (a, w, depth, g, s, h) = (0.1, 0.6, 0.5, 0.01, 0.3, 1.0);
+    let mut spec = AssetSpec {
+        name: "drawer_behind_door".into(),
+        ..Default::default()
+    };
+    spec.link(
+        "floor",
+        vec![Cuboid::new(
+            DVec3::new(-0.5, -0.1, -1.0),
+            DVec3::new(1.5, -0.02, 1.5),
+        )],
+    );
+    spec.link(
+        "door",
+        vec![Cuboid::new(DVec3::ZERO, DVec3::new(1.0, h, 0.04))],
+    );
+    spec.link(
+        "drawer",
+        vec![Cuboid::new(
+            DVec3::new(a, 0.1, -depth),
+            DVec3::new(a + w, h - 0.1, 0.0),
+        )],
+    );
+    spec.joint(
+        JointSpec::new("hinge", "revolute", "floor", "door")
+            .at(DVec3::new(0.0, 0.0, g))
+            .axis(DVec3::new(0.0, -1.0, 0.0))
+            .limits(0.0, std::f64::consts::FRAC_PI_2),
+    );
+    spec.joint(
+        JointSpec::new("slide", "prismatic", "floor", "drawer")
+            .axis(DVec3::Z)
+            .limits(0.0, s),
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let urdf = spec.write(tmp.path(), &serde_json::json!({})).unwrap();
+    let report = check_file(
+        &urdf,
+        &CheckOptions {
+            sweep: Some(SweepOptions::default()),
+            ..Default::default()
+        },
+    );
+    let sweeps = &report.sweep.as_ref().expect("swept").sweeps;
+    let slide = sweeps.iter().find(|x| x.joint == "slide").unwrap();
+    assert_eq!(slide.status.upper, Status::LimitPastContact);
+    let first = slide.first_contact.upper.as_ref().unwrap();
+    assert!(
+        (first.q - g).abs() < 1e-6,
+        "the closed door stops it at {}",
+        first.q
+    );
+    let b = slide
+        .blocked_by
+        .upper
+        .as_ref()
+        .expect("blocked by the door's joint");
+    assert_eq!(b.joint, "hinge");
+    let want = ((s - g) / a).atan();
+    let got = b.clear_from.expect("some door angle clears it");
+    assert!(
+        (got - want).abs() < 1e-4,
+        "clears from {got}, closed form {want}"
+    );
+    assert!(slide.blocked_by.lower.is_none());
+    // The door is stopped by nothing another joint moves.
+    let hinge = sweeps.iter().find(|x| x.joint == "hinge").unwrap();
+    assert!(hinge.blocked_by.upper.is_none() && hinge.blocked_by.lower.is_none());
+    let c001 = report
+        .diagnostics
+        .iter()
+        .find(|d| d.code == "C001")
+        .expect("C001 for the drawer");
+    assert!(
+        c001.message.contains(&format!("once `hinge` ≥ {got:.4}")),
+        "{}",
+        c001.message
+    );
+}

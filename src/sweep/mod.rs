@@ -123,6 +123,22 @@ pub enum ContactClass {
     PassesThrough,
 }
 
+/// The joint that moves the part a direction is stopped by, and from which of its values
+/// that direction is clear to its limit.
+#[derive(Clone, Debug, Serialize)]
+pub struct BlockedBy {
+    pub joint: String,
+    /// The value of `joint` nearest its reference from which the direction reaches its limit
+    /// without contact (rad or m); `null` when no value in `joint`'s range clears it.
+    pub clear_from: Option<f64>,
+}
+
+/// Values of the blocking joint tried on each side of its reference before bisecting.
+pub const BLOCKER_SAMPLES: usize = 8;
+
+/// `clear_from` is bisected to this fraction of the blocking joint's range.
+pub const BLOCKER_RESOLUTION: f64 = 1e-5;
+
 #[derive(Clone, Debug, Serialize)]
 pub struct Contact {
     pub q: f64,
@@ -170,6 +186,10 @@ pub struct JointSweep {
     /// The graze depth used (asset units; with `--depth`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub graze: Option<f64>,
+    /// Per direction stopped before its limit by a part another joint moves (not an
+    /// ancestor of this one): that joint, and from which value it lets this one reach its
+    /// limit. `null` for a direction stopped by anything else, or not stopped.
+    pub blocked_by: Directions<Option<BlockedBy>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
     pub moving_links: Vec<String>,
@@ -226,7 +246,7 @@ pub struct CopyFinding {
 pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport> {
     let t0 = Instant::now();
     let kin = asset.kinematics.as_ref()?;
-    let (reference, clamped) = kin.reference();
+    let (mut reference, clamped) = kin.reference();
     // Every joint's sweep starts from these: computed once, not per joint.
     let reference_poses = kin.link_poses(&reference);
     let diagonal = asset_diagonal(asset, &reference_poses)?;
@@ -259,7 +279,7 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
         let mut ctx = JointContext {
             world: &mut world,
             kin,
-            reference: &reference,
+            reference: &mut reference,
             reference_poses: &reference_poses,
             rest: &rest_contacts,
             rest_index: &rest_index,
@@ -501,7 +521,9 @@ fn find_copies(world: &World, rest: &[RestContact], tol_w: f32) -> Vec<CopyFindi
 struct JointContext<'a> {
     world: &'a mut World,
     kin: &'a Kinematics,
-    reference: &'a [f64],
+    /// Every joint's reference value; [`JointContext::blocked_by`] moves another joint's
+    /// for a while and puts it back.
+    reference: &'a mut [f64],
     /// Link poses at `reference`.
     reference_poses: &'a [Option<DAffine3>],
     rest: &'a [RestContact],
@@ -675,6 +697,10 @@ impl JointContext<'_> {
             penetration: None,
             contact_class: None,
             graze: None,
+            blocked_by: Directions {
+                upper: None,
+                lower: None,
+            },
             reason: None,
             moving_links: moving
                 .iter()
@@ -715,6 +741,7 @@ impl JointContext<'_> {
         let mut status = [Status::Ok, Status::Ok];
         let mut depths = [Penetration::default(), Penetration::default()];
         let mut classes = [ContactClass::None, ContactClass::None];
+        let mut blocked: [Option<BlockedBy>; 2] = [None, None];
         let graze = self
             .options
             .graze
@@ -754,6 +781,12 @@ impl JointContext<'_> {
                         status[d],
                         Status::LimitPastContact | Status::BlockedAtReference
                     );
+                    if before_limit {
+                        let (a, b) = hit.test.links();
+                        let stopper = if moving.contains(&a) { b } else { a };
+                        blocked[d] =
+                            self.blocked_by(ji, stopper, (&pairs, &motions), (r, limit), per_unit);
+                    }
                     if !self.options.depth {
                         continue;
                     }
@@ -777,6 +810,11 @@ impl JointContext<'_> {
                 lower: classes[0],
             });
         }
+        let [lower_b, upper_b] = blocked;
+        out.blocked_by = Directions {
+            upper: upper_b,
+            lower: lower_b,
+        };
         let [lower_c, upper_c] = contacts;
         out.free = Some(free);
         out.first_contact = Directions {
@@ -791,6 +829,117 @@ impl JointContext<'_> {
         out.pair_tests = self.world.pair_tests - t0_tests;
         out.time_ms = t0.elapsed().as_secs_f64() * 1e3;
         out
+    }
+
+    /// When `stopper` (static in joint `ji`'s sweep) is moved by another joint that is not
+    /// an ancestor of `ji`, searches that joint's range for the value nearest its reference
+    /// from which `ji` runs from `r` to `limit` without contact: a drawer behind a door opens
+    /// once the door is open far enough.
+    fn blocked_by(
+        &mut self,
+        ji: usize,
+        stopper: usize,
+        (pairs, motions): (&[PairTest], &HashMap<usize, Motion>),
+        (r, limit): (f64, f64),
+        per_unit: f64,
+    ) -> Option<BlockedBy> {
+        let k = self.mover(ji, stopper)?;
+        let kin = self.kin;
+        let kj = kin.joints[k].as_ref()?;
+        let rk = self.reference[k];
+        let (lo, hi) = match (&kj.kind, kj.limits) {
+            (JointType::Continuous, _) => (rk - std::f64::consts::PI, rk + std::f64::consts::PI),
+            (_, Some(l)) => l,
+            _ => (rk, rk),
+        };
+        let verdict = |clear_from| {
+            Some(BlockedBy {
+                joint: kj.name.clone(),
+                clear_from,
+            })
+        };
+        // Something `k` does not move stops it as well: no value of `k` clears it (one
+        // sweep, where searching `k`'s range would cost dozens).
+        let carried = kin.moving_links(k);
+        let others: Vec<PairTest> = pairs
+            .iter()
+            .filter(|p| {
+                let (x, y) = p.links();
+                !carried.contains(&x) && !carried.contains(&y)
+            })
+            .copied()
+            .collect();
+        if self
+            .first_contact(ji, &others, motions, r, limit, per_unit)
+            .is_some()
+        {
+            return verdict(None);
+        }
+        let clear = |this: &mut Self, v: f64| {
+            this.reference[k] = v;
+            let hit = this.first_contact(ji, pairs, motions, r, limit, per_unit);
+            this.reference[k] = rk;
+            hit.is_none()
+        };
+        // Nearest first on both sides of the reference, then bisect the first bracket.
+        let mut found: Option<(f64, f64)> = None;
+        for i in 1..=BLOCKER_SAMPLES {
+            let f = i as f64 / BLOCKER_SAMPLES as f64;
+            for end in [hi, lo] {
+                let v = rk + (end - rk) * f;
+                if (end - rk).abs() <= f64::EPSILON {
+                    continue;
+                }
+                let prev = rk + (end - rk) * (f - 1.0 / BLOCKER_SAMPLES as f64);
+                let nearer = found.is_none_or(|(_, c)| (v - rk).abs() < (c - rk).abs());
+                if nearer && clear(self, v) {
+                    found = Some((prev, v));
+                }
+            }
+            if found.is_some() {
+                break;
+            }
+        }
+        let clear_from = found.map(|(mut blocked, mut open)| {
+            // To 1e-5 of the range (an eighth of it halved 14 times).
+            while (open - blocked).abs() > BLOCKER_RESOLUTION * (hi - lo) {
+                let mid = 0.5 * (blocked + open);
+                if clear(self, mid) {
+                    open = mid;
+                } else {
+                    blocked = mid;
+                }
+            }
+            open
+        });
+        self.world.pose_links(self.reference);
+        verdict(clear_from)
+    }
+
+    /// The movable joint nearest `link` on its path to the root that does not also move
+    /// joint `ji` (its ancestors move both together).
+    fn mover(&self, ji: usize, link: usize) -> Option<usize> {
+        let mut ancestors = HashSet::new();
+        let mut up = self.kin.joints[ji].as_ref().map(|j| j.parent);
+        while let Some(l) = up {
+            let Some(j) = self.kin.parent_joint[l] else {
+                break;
+            };
+            ancestors.insert(j);
+            up = self.kin.joints[j].as_ref().map(|j| j.parent);
+        }
+        let mut at = link;
+        while let Some(j) = self.kin.parent_joint[at] {
+            let kj = self.kin.joints[j].as_ref()?;
+            if ancestors.contains(&j) {
+                return None;
+            }
+            if kj.kind.is_single_dof() && kj.mimic.is_none() && j != ji {
+                return Some(j);
+            }
+            at = kj.parent;
+        }
+        None
     }
 
     /// Bounding-box diagonal of the moving links at the reference (world units).

@@ -231,7 +231,7 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
             lower: super::Penetration::default(),
         };
         let depths = s.penetration.as_ref().unwrap_or(&flat);
-        for (dir, status, contact, declared, class, depth) in [
+        for (dir, status, contact, declared, class, depth, blocker) in [
             (
                 "upper",
                 s.status.upper,
@@ -239,6 +239,7 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                 s.declared.map(|d| d[1]),
                 classes.upper,
                 &depths.upper,
+                &s.blocked_by.upper,
             ),
             (
                 "lower",
@@ -247,8 +248,13 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                 s.declared.map(|d| d[0]),
                 classes.lower,
                 &depths.lower,
+                &s.blocked_by.lower,
             ),
         ] {
+            let opens = blocker
+                .as_ref()
+                .map(|b| opens_once(report, b))
+                .unwrap_or_default();
             let declared_text = declared
                 .map(|d| format!("{dir} limit {d}"))
                 .unwrap_or_else(|| format!("{dir} full turn"));
@@ -272,7 +278,7 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                     subject.clone(),
                     limit_span,
                     format!(
-                        "joint `{}`: {declared_text} passes through geometry; `{}` first touches `{}` at q = {:.6} (point {:.4} {:.4} {:.4}){}",
+                        "joint `{}`: {declared_text} passes through geometry; `{}` first touches `{}` at q = {:.6} (point {:.4} {:.4} {:.4}){}{opens}",
                         s.joint, c.links[0], c.links[1], c.q, c.point[0], c.point[1], c.point[2],
                         if s.penetration.is_some() {
                             format!(", {:.3e} deep at most before the limit", depth.max_depth)
@@ -287,7 +293,7 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                     subject.clone(),
                     limit_span,
                     format!(
-                        "joint `{}` cannot move towards its {declared_text}: `{}` hits `{}` right away (q = {:.6}, reference {})",
+                        "joint `{}` cannot move towards its {declared_text}: `{}` hits `{}` right away (q = {:.6}, reference {}){opens}",
                         s.joint, c.links[0], c.links[1], c.q, s.reference
                     ),
                     Some("check the axis sign and the sign of the limits".to_string()),
@@ -382,4 +388,26 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
         }
     }
     out
+}
+
+/// "; it opens once `door` ≥ 1.05" for a direction stopped by a part another joint moves.
+fn opens_once(report: &SweepReport, b: &super::BlockedBy) -> String {
+    let reference = report
+        .sweeps
+        .iter()
+        .find(|s| s.joint == b.joint)
+        .map_or(0.0, |s| s.reference);
+    match b.clear_from {
+        Some(v) => {
+            let op = if v >= reference { "≥" } else { "≤" };
+            format!(
+                "; the part it meets is moved by `{}`, and it reaches its limit once `{}` {op} {v:.4}",
+                b.joint, b.joint
+            )
+        }
+        None => format!(
+            "; the part it meets is moved by `{}`, but no value of `{}` in its range clears it",
+            b.joint, b.joint
+        ),
+    }
 }
