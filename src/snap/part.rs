@@ -102,6 +102,16 @@ impl Surface {
         Surface { shape }
     }
 
+    /// Whether `p` lies within `tolerance` of the surface: a projection that gives up
+    /// beyond it, much cheaper than [`Surface::distance`] for points far away.
+    pub fn within(&self, p: DVec3, tolerance: f64) -> bool {
+        use rapier3d::parry::query::PointQuery;
+        self.shape.as_ref().is_some_and(|s| {
+            s.project_local_point_with_max_dist(p.as_vec3(), false, tolerance as f32)
+                .is_some()
+        })
+    }
+
     /// Distance from `p` to the surface; infinite when there is no surface.
     pub fn distance(&self, p: DVec3) -> f64 {
         match &self.shape {

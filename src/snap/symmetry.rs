@@ -56,13 +56,20 @@ pub fn about(
         return None;
     }
     let tolerance = LANDING_TOLERANCE * size;
+    // Most parts have no symmetry: stop at the first miss too many.
+    let allowed_misses = ((1.0 - LANDING_FRACTION) * samples.len() as f64).floor() as usize;
     let lands = |angle: f64| {
         let r = DQuat::from_axis_angle(axis, angle);
-        let landed = samples
-            .iter()
-            .filter(|s| surface.distance(point + r * (s.as_dvec3() - point)) <= tolerance)
-            .count();
-        landed as f64 >= LANDING_FRACTION * samples.len() as f64
+        let mut misses = 0;
+        for s in &samples {
+            if !surface.within(point + r * (s.as_dvec3() - point), tolerance) {
+                misses += 1;
+                if misses > allowed_misses {
+                    return false;
+                }
+            }
+        }
+        true
     };
     let order = if lands(1.0) && lands(2.2) {
         Order::Continuous
