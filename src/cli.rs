@@ -638,6 +638,8 @@ fn check(args: CheckArgs) -> i32 {
     {
         return EXIT_USAGE;
     }
+    // Dynamics flags that would change something, given without `--simulate`.
+    let unused_sim_flags = args.sim.changed();
     let check_options = CheckOptions {
         load: LoadOptions {
             packages: PackageMap::from_env(args.packages.clone()),
@@ -668,8 +670,8 @@ fn check(args: CheckArgs) -> i32 {
             ..Default::default()
         }),
         simulate: match args.simulate.then(|| args.sim.options(Vec::new())) {
-            None if !args.sim.changed().is_empty() => {
-                let flags = args.sim.changed();
+            None if !unused_sim_flags.is_empty() => {
+                let flags = unused_sim_flags;
                 let verb = if flags.len() == 1 { "acts" } else { "act" };
                 eprintln!(
                     "articheck: {} {verb} on the dynamics stage only\n  hint: add --simulate",

@@ -238,14 +238,28 @@ impl World {
                 .then(|| TriMesh::new(v, near_tris).ok())
                 .flatten()
         };
-        let (band_a, band_b) = (band(a, b)?, band(b, a)?);
+        let bands = [band(a, b)?, band(b, a)?];
+        self.sheet_pair(a, b, bands, near, tol, spacing)
+    }
+
+    /// The sheet pair watching `bands` (`[a's, b's]`, parts of the two links) with sides
+    /// taken at the current poses, looking a tolerance past the band width `near`.
+    fn sheet_pair(
+        &self,
+        a: usize,
+        b: usize,
+        bands: [TriMesh; 2],
+        near: f32,
+        tol: f64,
+        spacing: f64,
+    ) -> Option<super::depth::SheetPair> {
         let a_to_b = self.poses64[b]?.inverse() * self.poses64[a]?;
         let centroids = [self.centroid(a)?, self.centroid(b)?];
         let parts = [self.part_mesh(a)?, self.part_mesh(b)?];
         Some(super::depth::SheetPair::new(
             a,
             b,
-            [band_a, band_b],
+            bands,
             parts,
             centroids,
             &a_to_b,
@@ -296,22 +310,8 @@ impl World {
                 .get(&(l, Variant::RestPartFor(o)))
                 .and_then(|s| s.as_trimesh().cloned())
         };
-        let (band_a, band_b) = (band(self, a, b)?, band(self, b, a)?);
-        let a_to_b = self.poses64[b]?.inverse() * self.poses64[a]?;
-        let reach = tol + near as f64;
-        let centroids = [self.centroid(a)?, self.centroid(b)?];
-        let parts = [self.part_mesh(a)?, self.part_mesh(b)?];
-        let pair = super::depth::SheetPair::new(
-            a,
-            b,
-            [band_a, band_b],
-            parts,
-            centroids,
-            &a_to_b,
-            tol,
-            spacing,
-            reach,
-        );
+        let bands = [band(self, a, b)?, band(self, b, a)?];
+        let pair = self.sheet_pair(a, b, bands, near, tol, spacing)?;
         self.sheet_pairs.push(pair);
         Some(self.sheet_pairs.len() - 1)
     }
