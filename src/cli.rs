@@ -634,7 +634,7 @@ fn check(args: CheckArgs) -> i32 {
         }
     };
     if !lengths_are_positive(&[("--tolerance", args.tolerance), ("--step", args.step)])
-        || !graze_is_valid(args.graze)
+        || !graze_is_valid(args.graze, args.depth)
     {
         return EXIT_USAGE;
     }
@@ -858,7 +858,7 @@ fn calibrate(args: CalibrateArgs) -> i32 {
         Err(code) => return code,
     };
     if !lengths_are_positive(&[("--tolerance", args.tolerance), ("--step", args.step)])
-        || !graze_is_valid(args.graze)
+        || !graze_is_valid(args.graze, args.depth)
     {
         return EXIT_USAGE;
     }
@@ -1343,11 +1343,18 @@ fn export_gltf(args: ExportGltfArgs) -> i32 {
 }
 
 /// Says which length flag is not a positive finite number, if any.
-/// `--graze` may be 0 (every contact counts), never negative or not finite.
-fn graze_is_valid(graze: Option<f64>) -> bool {
+/// `--graze` may be 0 (every contact counts), never negative or not finite,
+/// and means something only with `--depth` (it classes depths).
+fn graze_is_valid(graze: Option<f64>, depth: bool) -> bool {
     match graze {
         Some(g) if !(g >= 0.0 && g.is_finite()) => {
             eprintln!("articheck: --graze must be a length >= 0 in asset units, got {g}");
+            false
+        }
+        Some(_) if !depth => {
+            eprintln!(
+                "articheck: --graze classes contact depths, which only --depth measures\nhint: add --depth"
+            );
             false
         }
         _ => true,

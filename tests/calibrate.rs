@@ -173,3 +173,33 @@ fn non_positive_lengths_are_usage_errors() {
     }
     assert!(!out.exists(), "nothing is written for a refused command");
 }
+
+/// `--graze` classes depths, which only `--depth` measures: without it the flag would change
+/// nothing, so both commands refuse it and say what to add.
+#[test]
+fn graze_without_depth_is_a_usage_error_that_says_what_to_add() {
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/door_small/door_small.urdf");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.urdf");
+    let run = |command: &str, extra: &[&str]| {
+        let mut c = articheck();
+        c.arg(command).arg(&urdf);
+        if command == "calibrate" {
+            c.arg("-o").arg(&out);
+        } else {
+            c.args(["--format", "json"]);
+        }
+        c.args(extra).output().unwrap()
+    };
+    for command in ["check", "calibrate"] {
+        let alone = run(command, &["--graze", "0.01"]);
+        let err = String::from_utf8_lossy(&alone.stderr);
+        assert_eq!(alone.status.code(), Some(2), "{command}: {err}");
+        assert!(err.contains("hint: add --depth"), "{command}: {err}");
+        assert_ne!(
+            run(command, &["--graze", "0.01", "--depth"]).status.code(),
+            Some(2),
+            "{command} with --depth"
+        );
+    }
+}

@@ -636,3 +636,37 @@ fn walk_pngs(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
     }
     out
 }
+
+#[test]
+fn with_depth_the_report_plots_the_depth_against_the_joint_value() {
+    let tmp = tempfile::tempdir().unwrap();
+    let door = scenario("cabinet_door", tmp.path());
+    let report = tmp.path().join("report");
+    let out = Command::new(bin())
+        .arg("check")
+        .arg(&door)
+        .arg("--depth")
+        .arg("--report")
+        .arg(&report)
+        .args(["-q", "-o"])
+        .arg(tmp.path().join("report.txt"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1), "the door fails (C001)");
+    let page = std::fs::read_dir(&report)
+        .unwrap()
+        .flatten()
+        .find(|e| e.path().is_dir())
+        .map(|e| e.path().join("index.html"))
+        .unwrap();
+    let html = std::fs::read_to_string(page).unwrap();
+    let svg = html
+        .split("<svg class=\"depth\"")
+        .nth(1)
+        .expect("a depth plot");
+    let svg = &svg[..svg.find("</svg>").unwrap()];
+    assert!(svg.contains("class=\"profile\""), "{svg}");
+    assert!(svg.contains("class=\"graze\""), "{svg}");
+    assert_eq!(svg.matches("class=\"limit\"").count(), 2, "{svg}");
+    assert!(!html.contains("http://"), "still self-contained");
+}

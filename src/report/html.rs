@@ -388,6 +388,10 @@ Pictures: reference pose, states through the range, first contact in each direct
             for js in &sweep.sweeps {
                 let _ = writeln!(out, "<h3>Joint <code>{}</code></h3>", esc(&js.joint));
                 joint_table(&mut out, js);
+                if let Some(svg) = super::depth_plot::depth_svg(js) {
+                    out.push_str(&svg);
+                    out.push('\n');
+                }
                 for p in pictures.iter().filter(|p| p.joint == js.joint) {
                     let _ = writeln!(
                         out,

@@ -1,5 +1,6 @@
 //! What a check run found, per asset, and its renderings for people and machines.
 
+pub mod depth_plot;
 pub mod dynamics;
 pub mod html;
 pub mod json;

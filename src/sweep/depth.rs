@@ -6,11 +6,16 @@
 //! no inside, so "how deep is this point inside that part" has no answer for
 //! them; "has this point gone through that panel" does. Each watched point is
 //! judged against every face near it: it has crossed face `f` when it now lies
-//! on the other side of `f`'s plane than at rest, and both its rest and its
-//! current positions project into `f`. The depth is its distance to `f`.
+//! on the other side of `f`'s plane than at rest, the last time its path met
+//! that plane was inside `f` ([`Path`]: the arc of the one joint that moved,
+//! so a point that went round a sheet's rim is not taken for one that went
+//! through it), and it now projects into `f`. The depth is its distance to `f`.
 //!
 //! * The side at rest of a point lying on the plane (within the tolerance: a
-//!   door resting on its frame) is the side of its own part's bulk; a point
+//!   door resting on its frame) is the side its own face's material is on,
+//!   when that face is part of a closed patch facing the plane; otherwise
+//!   the side of its own part's bulk (the centroid misleads for a door whose
+//!   inner plug sits behind the frame, which is why it comes second); a point
 //!   whose part is itself flat in that plane (two coplanar sheets) has no
 //!   side and is not judged against that face (the exact surface test of the
 //!   rest of the pair still runs).
@@ -37,6 +42,10 @@ use rapier3d::parry::shape::TriMesh;
 /// do not count (the point went round the edge, not through the face).
 pub const FOLD_ANGLE_DEG: f64 = 20.0;
 
+/// Rays from a point that may miss a part which still encloses it (cracks
+/// between the panels of a soup).
+pub const ENCLOSURE_MISSES: usize = 2;
+
 /// Most watched points per side of a pair; denser sampling is spread evenly.
 pub const MAX_POINTS: usize = 1024;
 
@@ -51,6 +60,8 @@ pub struct Sheet {
     fold_corner: Vec<[bool; 3]>,
     /// Per face: which side is the part's material ([`material`]).
     material: Vec<i8>,
+    /// The whole part the faces belong to, for [`Sheet::encloses`].
+    part: Option<TriMesh>,
 }
 
 impl Sheet {
@@ -59,6 +70,7 @@ impl Sheet {
     pub fn of_part(mesh: &TriMesh, part: &TriMesh) -> Sheet {
         Sheet {
             material: material::sides(mesh, part),
+            part: Some(part.clone()),
             ..Sheet::new(mesh)
         }
     }
@@ -136,6 +148,7 @@ impl Sheet {
             .collect();
         Sheet {
             material: vec![material::SHEET; tris.len()],
+            part: None,
             tris,
             normals,
             fold,
@@ -143,28 +156,136 @@ impl Sheet {
         }
     }
 
+    /// Whether the whole part surrounds `p` on every side (all but
+    /// [`ENCLOSURE_MISSES`] of 26 rays from it meet the part): inside one of
+    /// its closed pieces, such as the frame of a door whose glass pane leaves
+    /// the door's surface open as a whole. A point of another part there at
+    /// rest sits inside it, and can only come out.
+    fn encloses(&self, p: DVec3) -> bool {
+        use rapier3d::parry::query::{Ray, RayCast};
+        let Some(part) = &self.part else {
+            return false;
+        };
+        let reach = 2.0 * part.local_aabb().extents().length();
+        let mut misses = 0;
+        for i in 0..27 {
+            let d = DVec3::new(
+                (i % 3) as f64 - 1.0,
+                ((i / 3) % 3) as f64 - 1.0,
+                (i / 9) as f64 - 1.0,
+            );
+            if d == DVec3::ZERO {
+                continue;
+            }
+            let ray = Ray::new(p.as_vec3(), d.normalize().as_vec3());
+            if part.cast_local_ray(&ray, reach, false).is_none() {
+                misses += 1;
+                if misses > ENCLOSURE_MISSES {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
     /// Whether the projection of `p` onto face `f`'s plane lies in the face, at
-    /// least `margin` from its rims and folds (`rest`: smooth edges do not bound
-    /// it, as the neighbouring face may have been the one in front of it).
-    fn within(&self, f: usize, p: DVec3, margin: f64, rest: bool) -> bool {
+    /// least `margin` from its rims and folds and at most `slack` past its
+    /// smooth edges (where the neighbouring face takes over).
+    fn within(&self, f: usize, p: DVec3, margin: f64, slack: f64) -> bool {
         let t = &self.tris[f];
         let n = self.normals[f];
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);
             let inward = n.cross(b - a).normalize_or_zero();
             let e = inward.dot(p - a);
-            let need = if self.fold[f][k] {
-                margin
-            } else if rest {
-                f64::NEG_INFINITY
-            } else {
-                -1e-9 * (b - a).length()
-            };
+            let need = if self.fold[f][k] { margin } else { -slack };
             if e < need {
                 return false;
             }
         }
         (0..3).all(|k| !self.fold_corner[f][k] || (p - t[k]).length() >= margin)
+    }
+}
+
+/// How the watched points got from their rest positions to where they are:
+/// the one joint between the two links that moved, or several.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Path {
+    /// A slide, or no motion: the straight segment is the path.
+    Line,
+    /// A turn of this many radians about one axis (its sign does not matter;
+    /// more than π goes the long way round).
+    Arc { turn: f64 },
+    /// Several joints moved: the straight segment stands in for the path.
+    Chord,
+}
+
+/// The arc a rest point follows in `y`'s frame: about the line through `c`
+/// along unit `u`, by `psi` radians.
+struct Arc {
+    u: DVec3,
+    c: DVec3,
+    psi: f64,
+}
+
+impl Arc {
+    /// The screw of `m` (a rotation about a fixed line: one revolute joint),
+    /// turned by the angle whose size is `turn` (choosing the long way when
+    /// the joint turned more than π). `None` for a turn too small to tell
+    /// from a segment.
+    fn of(m: &DAffine3, turn: f64) -> Option<Arc> {
+        let (mut u, mut phi) = glam::DQuat::from_mat3(&m.matrix3).to_axis_angle();
+        if phi > std::f64::consts::PI {
+            (u, phi) = (-u, std::f64::consts::TAU - phi);
+        }
+        if phi < 1e-7 || !u.is_finite() {
+            return None;
+        }
+        let t = m.translation;
+        let v = t - u * u.dot(t);
+        // The point c on the axis with (I − R)c = v: ½(v + cot(φ/2) u × v).
+        let c = 0.5 * (v + u.cross(v) / (0.5 * phi).tan());
+        let tau = std::f64::consts::TAU;
+        let psi = (-2..=2)
+            .map(|k| phi + tau * f64::from(k))
+            .min_by(|x, y| {
+                (x.abs() - turn.abs())
+                    .abs()
+                    .total_cmp(&(y.abs() - turn.abs()).abs())
+            })
+            .unwrap_or(phi);
+        Some(Arc { u, c, psi })
+    }
+
+    /// Where the arc from `p0` last meets the plane through `a` with unit
+    /// normal `n`, if it does.
+    fn last_crossing(&self, p0: DVec3, n: DVec3, a: DVec3) -> Option<DVec3> {
+        let w = p0 - self.c;
+        let along = self.u * self.u.dot(w);
+        let perp = w - along;
+        let side = self.u.cross(perp);
+        // n·(r(t) − a) = A cos t + B sin t + C.
+        let (big_a, big_b, big_c) = (n.dot(perp), n.dot(side), n.dot(self.c + along - a));
+        let r = big_a.hypot(big_b);
+        if r < 1e-12 || big_c.abs() > r {
+            return None;
+        }
+        let base = big_b.atan2(big_a);
+        let spread = (-big_c / r).clamp(-1.0, 1.0).acos();
+        let (lo, hi) = (self.psi.min(0.0), self.psi.max(0.0));
+        let tau = std::f64::consts::TAU;
+        let mut last: Option<f64> = None;
+        for root in [base + spread, base - spread] {
+            let first = ((lo - root) / tau).floor() as i64;
+            for k in first..=first + 2 + (hi - lo) as i64 {
+                let t = root + tau * k as f64;
+                if t >= lo && t <= hi && last.is_none_or(|l| t * self.psi > l * self.psi) {
+                    last = Some(t);
+                }
+            }
+        }
+        let t = last?;
+        Some(self.c + along + perp * t.cos() + side * t.sin())
     }
 }
 
@@ -174,11 +295,19 @@ pub struct Watch {
     points: Vec<DVec3>,
     /// The same points at the reference, in `y`'s frame.
     rest: Vec<DVec3>,
+    /// `x`'s frame to `y`'s at the reference.
+    rest_map: DAffine3,
+    /// Per point, in `y`'s frame at rest: the directions into its own part's
+    /// material of the faces it lies on that are parts of closed patches.
+    inward: Vec<Vec<DVec3>>,
     /// The centroids of the whole of `x` and of `y` at the reference, in `y`'s
     /// frame: the side of a point that rests on a face.
     bulk: [DVec3; 2],
     /// Depth of each point at the reference (world units).
     allowance: Vec<f64>,
+    /// Per point, once asked: enclosed by the other part at the reference
+    /// ([`Sheet::encloses`]), so that every face it crosses is a way out.
+    embedded: Vec<std::sync::OnceLock<bool>>,
 }
 
 /// The deepest crossing found: excess depth over the allowance (world units)
@@ -197,11 +326,56 @@ impl Watch {
         let bulk = [x_to_y.transform_point3(bulk[0]), bulk[1]];
         let allowance = vec![0.0; points.len()];
         Watch {
+            inward: vec![Vec::new(); points.len()],
+            embedded: (0..points.len())
+                .map(|_| std::sync::OnceLock::new())
+                .collect(),
             points,
             rest,
+            rest_map: *x_to_y,
             bulk,
             allowance,
         }
+    }
+
+    /// The same, each point knowing the faces `faces[i]` of `own` (`x`'s faces
+    /// with their material sides) it lies on.
+    pub fn with_faces(mut self, faces: &[Vec<u32>], own: &Sheet) -> Watch {
+        self.inward = faces
+            .iter()
+            .map(|fs| {
+                fs.iter()
+                    .filter_map(|&f| {
+                        let f = f as usize;
+                        let m = f64::from(*own.material.get(f)?);
+                        let n = *own.normals.get(f)?;
+                        // OUTWARD (+1): the material lies behind the normal.
+                        (m != 0.0 && n != DVec3::ZERO)
+                            .then(|| self.rest_map.transform_vector3(-m * n))
+                    })
+                    .collect()
+            })
+            .collect();
+        self
+    }
+
+    /// The side of the plane with unit normal `n` that point `i`'s own
+    /// material lies on, from the faces it lies on that face that plane
+    /// (`None` when none does, or they disagree: an edge of a thin solid).
+    fn material_side(&self, i: usize, n: DVec3) -> Option<f64> {
+        let mut side = None;
+        for v in &self.inward[i] {
+            let c = v.dot(n);
+            if c.abs() < 0.5 {
+                continue;
+            }
+            match side {
+                None => side = Some(c.signum()),
+                Some(s) if s != c.signum() => return None,
+                _ => {}
+            }
+        }
+        side
     }
 
     pub fn len(&self) -> usize {
@@ -222,7 +396,7 @@ impl Watch {
         reach: f64,
     ) {
         self.allowance = (0..self.points.len())
-            .map(|i| self.point_depth(i, mesh, sheet, x_to_y, tol, reach))
+            .map(|i| self.point_depth(i, mesh, sheet, x_to_y, None, tol, reach))
             .collect();
     }
 
@@ -231,16 +405,23 @@ impl Watch {
         self.allowance.iter().copied().fold(0.0, f64::max)
     }
 
-    /// The deepest excess crossing of the points carried by `x_to_y` against
-    /// `y`'s faces (`mesh`, `sheet`), looking `reach` past each point.
+    /// The deepest excess crossing of the points carried by `x_to_y` along
+    /// `path` against `y`'s faces (`mesh`, `sheet`), looking `reach` past each
+    /// point.
+    #[allow(clippy::too_many_arguments)]
     pub fn deepest(
         &self,
         mesh: &TriMesh,
         sheet: &Sheet,
         x_to_y: &DAffine3,
+        path: Path,
         tol: f64,
         reach: f64,
     ) -> Option<Deepest> {
+        let arc = match path {
+            Path::Arc { turn } => Arc::of(&(*x_to_y * self.rest_map.inverse()), turn),
+            Path::Line | Path::Chord => None,
+        };
         let bound = mesh.local_aabb().loosened(reach as f32);
         let mut best: Option<Deepest> = None;
         for i in 0..self.points.len() {
@@ -248,7 +429,8 @@ impl Watch {
             if !bound.contains_local_point(p.as_vec3()) {
                 continue;
             }
-            let d = self.point_depth(i, mesh, sheet, x_to_y, tol, reach) - self.allowance[i];
+            let d = self.point_depth(i, mesh, sheet, x_to_y, arc.as_ref(), tol, reach)
+                - self.allowance[i];
             if d > best.map_or(0.0, |b| b.excess) {
                 best = Some(Deepest { excess: d, at: p });
             }
@@ -256,12 +438,14 @@ impl Watch {
         best
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn point_depth(
         &self,
         i: usize,
         mesh: &TriMesh,
         sheet: &Sheet,
         x_to_y: &DAffine3,
+        arc: Option<&Arc>,
         tol: f64,
         reach: f64,
     ) -> f64 {
@@ -281,8 +465,12 @@ impl Watch {
                 continue;
             }
             let d0 = n.dot(p0 - a);
-            let side0 = if d0.abs() > tol {
+            let resting = d0.abs() <= tol;
+            let side0 = if !resting {
                 d0.signum()
+            } else if let Some(side) = self.material_side(i, n) {
+                // Resting on the face, its own material on one side of it.
+                side
             } else {
                 // Resting on the face: its side is its own part's, when the two
                 // parts lie on opposite sides of the face (a door on its frame).
@@ -301,12 +489,38 @@ impl Watch {
             if d.signum() == side0 || (m != material::SHEET && side0 != f64::from(m)) {
                 continue;
             }
-            if sheet.within(f, p - d * n, tol, false) && sheet.within(f, p0 - d0 * n, tol, true) {
+            // Where it went through the plane: at rest for a point resting on
+            // it, else the last meeting of its path with the plane.
+            let through = if resting {
+                p0
+            } else {
+                arc.and_then(|arc| arc.last_crossing(p0, n, a))
+                    .unwrap_or_else(|| p0 + (p - p0) * (d0 / (d0 - d)))
+            };
+            // Gone through `f`, and still behind the sheet: its foot on `f`'s
+            // plane lies on the sheet (on `f` or a coplanar neighbour), not
+            // past its rim.
+            if sheet.within(f, through - n.dot(through - a) * n, tol, tol)
+                && on_surface(mesh, p - d * n, tol)
+            {
+                if *self.embedded[i].get_or_init(|| sheet.encloses(p0)) {
+                    return 0.0;
+                }
+                // As far as it went past the face: through a thin closed wall
+                // as much as through a sheet (its distance to the surface
+                // would make a door swung through a wall a graze).
                 depth = d.abs();
             }
         }
         depth
     }
+}
+
+/// Whether `p` lies within `tol` of `mesh`'s surface.
+fn on_surface(mesh: &TriMesh, p: DVec3, tol: f64) -> bool {
+    use rapier3d::parry::query::PointQuery;
+    let foot = mesh.project_local_point(p.as_vec3(), false).point;
+    foot.as_dvec3().distance(p) <= tol
 }
 
 /// A rest pair of open shells measured by depth: the triangles of each link
@@ -315,6 +529,8 @@ impl Watch {
 pub struct SheetPair {
     pub a: usize,
     pub b: usize,
+    /// Every joint's value when the sides were taken (mimics resolved).
+    pub rest_values: Vec<f64>,
     /// `[a's points in b, b's points in a]`.
     watches: [Watch; 2],
     /// `[b's band, a's band]`, with the meshes whose BVHs find the faces.
@@ -340,27 +556,25 @@ impl SheetPair {
         let [band_a, band_b] = bands;
         let all = |m: &TriMesh| (0..m.num_triangles() as u32).collect::<Vec<u32>>();
         let b_to_a = a_to_b.inverse();
-        let mut watches = [
-            Watch::new(
-                sample_points(&band_a, &all(&band_a), spacing),
-                a_to_b,
-                centroids,
-            ),
-            Watch::new(
-                sample_points(&band_b, &all(&band_b), spacing),
-                &b_to_a,
-                [centroids[1], centroids[0]],
-            ),
-        ];
         let sheets = [
             (band_b.clone(), Sheet::of_part(&band_b, parts[1])),
             (band_a.clone(), Sheet::of_part(&band_a, parts[0])),
+        ];
+        let watch = |band: &TriMesh, own: &Sheet, map: &DAffine3, bulk: [DVec3; 2]| {
+            let (points, faces): (Vec<DVec3>, Vec<Vec<u32>>) =
+                sample_points(band, &all(band), spacing).into_iter().unzip();
+            Watch::new(points, map, bulk).with_faces(&faces, own)
+        };
+        let mut watches = [
+            watch(&band_a, &sheets[1].1, a_to_b, centroids),
+            watch(&band_b, &sheets[0].1, &b_to_a, [centroids[1], centroids[0]]),
         ];
         watches[0].settle(&sheets[0].0, &sheets[0].1, a_to_b, tol, reach);
         watches[1].settle(&sheets[1].0, &sheets[1].1, &b_to_a, tol, reach);
         SheetPair {
             a,
             b,
+            rest_values: Vec::new(),
             watches,
             sheets,
         }
@@ -374,7 +588,14 @@ impl SheetPair {
     /// The deepest excess crossing either way with `a` and `b` at `pa`, `pb`
     /// (world units), looking `reach` past the deepest allowance; the point in
     /// world coordinates.
-    pub fn deepest(&self, pa: &DAffine3, pb: &DAffine3, tol: f64, reach: f64) -> Option<Deepest> {
+    pub fn deepest(
+        &self,
+        pa: &DAffine3,
+        pb: &DAffine3,
+        path: Path,
+        tol: f64,
+        reach: f64,
+    ) -> Option<Deepest> {
         let a_to_b = pb.inverse() * *pa;
         let b_to_a = a_to_b.inverse();
         let mut best: Option<Deepest> = None;
@@ -382,7 +603,7 @@ impl SheetPair {
             let w = &self.watches[k];
             let (mesh, sheet) = &self.sheets[k];
             let r = reach + w.max_allowance();
-            if let Some(d) = w.deepest(mesh, sheet, t, tol, r)
+            if let Some(d) = w.deepest(mesh, sheet, t, path, tol, r)
                 && d.excess > best.map_or(0.0, |b| b.excess)
             {
                 best = Some(Deepest {
@@ -407,10 +628,10 @@ impl SheetPair {
     }
 }
 
-/// Points spread over the triangles `tris` of `mesh` (in its frame): the
-/// corners plus a barycentric grid no coarser than `spacing`, or coarser when
-/// that would exceed [`MAX_POINTS`].
-pub fn sample_points(mesh: &TriMesh, tris: &[u32], spacing: f64) -> Vec<DVec3> {
+/// Points spread over the triangles `tris` of `mesh` (in its frame), each
+/// with the triangle it was taken from: the corners plus a barycentric grid
+/// no coarser than `spacing`, or coarser when that would exceed [`MAX_POINTS`].
+pub fn sample_points(mesh: &TriMesh, tris: &[u32], spacing: f64) -> Vec<(DVec3, Vec<u32>)> {
     let corners = |i: u32| {
         let t = mesh.triangle(i);
         [t.a, t.b, t.c].map(|p| p.as_dvec3())
@@ -427,11 +648,13 @@ pub fn sample_points(mesh: &TriMesh, tris: &[u32], spacing: f64) -> Vec<DVec3> {
         .max((2.0 * area / MAX_POINTS as f64).sqrt())
         .max(1e-9);
     let key = |p: DVec3| (p.x.to_bits(), p.y.to_bits(), p.z.to_bits());
-    let mut seen: FxHashMap<(u64, u64, u64), ()> = FxHashMap::default();
-    let mut out = Vec::new();
-    let mut push = |p: DVec3, out: &mut Vec<DVec3>| {
-        if seen.insert(key(p), ()).is_none() {
-            out.push(p);
+    let mut seen: FxHashMap<(u64, u64, u64), usize> = FxHashMap::default();
+    let mut out: Vec<(DVec3, Vec<u32>)> = Vec::new();
+    let mut push = |p: DVec3, face: u32, out: &mut Vec<(DVec3, Vec<u32>)>| match seen.get(&key(p)) {
+        Some(&k) => out[k].1.push(face),
+        None => {
+            seen.insert(key(p), out.len());
+            out.push((p, vec![face]));
         }
     };
     for &i in tris {
@@ -444,7 +667,7 @@ pub fn sample_points(mesh: &TriMesh, tris: &[u32], spacing: f64) -> Vec<DVec3> {
         for u in 0..=n {
             for v in 0..=(n - u) {
                 let (a, b) = (u as f64 / n as f64, v as f64 / n as f64);
-                push(c[0] + (c[1] - c[0]) * a + (c[2] - c[0]) * b, &mut out);
+                push(c[0] + (c[1] - c[0]) * a + (c[2] - c[0]) * b, i, &mut out);
             }
         }
     }
@@ -481,15 +704,19 @@ mod tests {
         );
         let at = |z: f64| DAffine3::from_translation(DVec3::new(0.0, 0.0, z - 0.1));
         let depth = |z: f64| {
-            w.deepest(&sheet_mesh, &sheet, &at(z), 1e-3, 1.0)
+            w.deepest(&sheet_mesh, &sheet, &at(z), Path::Line, 1e-3, 1.0)
                 .map_or(0.0, |d| d.excess)
         };
         assert_eq!(depth(0.05), 0.0);
         assert_eq!(depth(0.0), 0.0);
         assert!((depth(-0.3) - 0.3).abs() < 1e-9);
-        // Round the rim instead of through the sheet: beside it, not under it.
-        let beside = DAffine3::from_translation(DVec3::new(0.7, 0.0, -0.4));
-        assert!(w.deepest(&sheet_mesh, &sheet, &beside, 1e-3, 1.0).is_none());
+        // Past the rim instead of through the sheet: its path meets the plane
+        // beside the sheet, at x = 1.2.
+        let beside = DAffine3::from_translation(DVec3::new(1.4, 0.0, -0.2));
+        assert!(
+            w.deepest(&sheet_mesh, &sheet, &beside, Path::Line, 1e-3, 1.0)
+                .is_none()
+        );
     }
 
     #[test]
@@ -499,7 +726,7 @@ mod tests {
         let up = |z: f64| DAffine3::from_translation(DVec3::new(0.0, 0.0, z));
         let depth = |sheet: &Sheet, from: f64, to: f64| {
             let w = Watch::new(vec![DVec3::new(0.5, 0.5, from)], &DAffine3::IDENTITY, bulk);
-            w.deepest(&slab, sheet, &up(to - from), 1e-3, 1.0)
+            w.deepest(&slab, sheet, &up(to - from), Path::Line, 1e-3, 1.0)
                 .map_or(0.0, |d| d.excess)
         };
         let solid = Sheet::of_part(&slab, &slab);
@@ -538,6 +765,139 @@ mod tests {
         );
         w.settle(&mesh, &sheet, &DAffine3::IDENTITY, 1e-3, 0.5);
         let out = DAffine3::from_translation(DVec3::new(0.0, -0.2, 0.0));
-        assert!(w.deepest(&mesh, &sheet, &out, 1e-3, 0.5).is_none());
+        assert!(
+            w.deepest(&mesh, &sheet, &out, Path::Line, 1e-3, 0.5)
+                .is_none()
+        );
+    }
+
+    #[test]
+    fn a_point_that_went_round_a_rim_has_not_gone_through_the_sheet() {
+        // A 1 × 1 sheet in z = 0 (x, y in [0, 1]); a hinge along y through
+        // x = 0.9, z = 0, near its rim x = 1 (a laptop screen folding round
+        // the edge of its base).
+        let sheet_mesh = quad([
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ]);
+        let sheet = Sheet::new(&sheet_mesh);
+        let (hinge, p0) = (DVec3::new(0.9, 0.0, 0.0), DVec3::new(0.5, 0.5, 0.1));
+        let w = Watch::new(
+            vec![p0],
+            &DAffine3::IDENTITY,
+            [DVec3::new(0.5, 0.5, 0.3), DVec3::new(0.5, 0.5, -0.1)],
+        );
+        let turn = |q: f64| {
+            DAffine3::from_translation(hinge)
+                * DAffine3::from_axis_angle(DVec3::Y, q)
+                * DAffine3::from_translation(-hinge)
+        };
+        let r = (p0 - hinge).with_y(0.0).length();
+        // From 166° round over the rim (x = 0.9 + r > 1) to just below the
+        // hinge: 256°, the long way, ending under the sheet.
+        let round = 256.0f64.to_radians();
+        let below = turn(round).transform_point3(p0);
+        assert!(below.z < -0.3 && below.x > 0.0 && below.x < 1.0, "{below}");
+        let depth = |q: f64, path: Path| {
+            w.deepest(&sheet_mesh, &sheet, &turn(q), path, 1e-3, 1.0)
+                .map_or(0.0, |d| d.excess)
+        };
+        assert_eq!(depth(round, Path::Arc { turn: round }), 0.0);
+        // The straight segment from rest would have cut through the sheet.
+        assert!((depth(round, Path::Chord) - (-below.z)).abs() < 1e-9);
+        // The short way round goes through the sheet at x = 0.9 − r.
+        let through = round - std::f64::consts::TAU;
+        assert!(0.9 - r > 0.0);
+        let d = depth(through, Path::Arc { turn: through });
+        assert!((d - (-below.z)).abs() < 1e-9, "{d}");
+    }
+
+    #[test]
+    fn a_point_resting_on_a_face_takes_its_side_from_its_own_material_before_its_bulk() {
+        // A frame panel in z = 0; a door slab resting on it from above, whose
+        // centroid sits below the panel (an inner plug reaching into the
+        // cavity): the bulk would put the door under the panel.
+        let panel = quad([
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ]);
+        let sheet = Sheet::new(&panel);
+        let door = material::fixtures::cuboid(
+            Vec3::new(0.2, 0.2, 0.0),
+            Vec3::new(0.8, 0.8, 0.1),
+            false,
+            false,
+        );
+        let own = Sheet::of_part(&door, &door);
+        // The slab's bottom face centre, on the panel.
+        let (p, faces): (Vec<DVec3>, Vec<Vec<u32>>) =
+            sample_points(&door, &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11], 0.3)
+                .into_iter()
+                .filter(|(p, _)| p.z == 0.0 && p.x > 0.3 && p.x < 0.7 && p.y > 0.3 && p.y < 0.7)
+                .unzip();
+        assert!(!p.is_empty());
+        let plug_bulk = [DVec3::new(0.5, 0.5, -0.2), DVec3::new(0.5, 0.5, -0.5)];
+        let w = Watch::new(p, &DAffine3::IDENTITY, plug_bulk).with_faces(&faces, &own);
+        let lift = DAffine3::from_translation(DVec3::new(0.0, 0.0, 0.05));
+        let push = DAffine3::from_translation(DVec3::new(0.0, 0.0, -0.05));
+        let depth = |t: &DAffine3| {
+            w.deepest(&panel, &sheet, t, Path::Line, 1e-3, 1.0)
+                .map_or(0.0, |d| d.excess)
+        };
+        // Lifted off the panel: no penetration; pushed into it: 0.05 deep.
+        assert_eq!(depth(&lift), 0.0);
+        assert!((depth(&push) - 0.05).abs() < 1e-6);
+        // Without its faces' material the bulk decides: both parts' centroids
+        // lie below the panel, so it sees no side and misses the push.
+        let blind = Watch::new(w.points.clone(), &DAffine3::IDENTITY, plug_bulk);
+        let blind_depth = |t: &DAffine3| {
+            blind
+                .deepest(&panel, &sheet, t, Path::Line, 1e-3, 1.0)
+                .map_or(0.0, |d| d.excess)
+        };
+        assert_eq!(blind_depth(&push), 0.0);
+    }
+
+    #[test]
+    fn a_point_inside_a_closed_piece_of_an_open_part_at_rest_only_comes_out() {
+        // A door whose closed frame rail (0.4 × 1 × 0.1) carries a glass pane,
+        // a lone sheet: as a whole the door is open, so every face reads as a
+        // sheet. A point of the body sunk in the rail at rest leaves through
+        // the rail's bottom face when the door opens.
+        let rail = material::fixtures::cuboid(Vec3::ZERO, Vec3::new(0.4, 1.0, 0.1), false, false);
+        let mut v = rail.vertices().to_vec();
+        let mut f = rail.indices().to_vec();
+        let k = v.len() as u32;
+        v.extend([
+            Vec3::new(0.4, 0.0, 0.08),
+            Vec3::new(1.4, 0.0, 0.08),
+            Vec3::new(1.4, 1.0, 0.08),
+            Vec3::new(0.4, 1.0, 0.08),
+        ]);
+        f.extend([[k, k + 1, k + 2], [k, k + 2, k + 3]]);
+        let door = TriMesh::new(v, f).unwrap();
+        // Every face a sheet, as PartNet's doors read when the pane's rim
+        // joins the rail's faces into one open patch.
+        let sheet = Sheet {
+            part: Some(door.clone()),
+            ..Sheet::new(&door)
+        };
+        let bulk = [DVec3::new(0.2, 0.5, -0.5), DVec3::new(0.7, 0.5, 0.05)];
+        let out_of_rail = DAffine3::from_translation(DVec3::new(0.0, 0.0, -0.2));
+        let depth = |p: DVec3| {
+            Watch::new(vec![p], &DAffine3::IDENTITY, bulk)
+                .deepest(&door, &sheet, &out_of_rail, Path::Line, 1e-3, 1.0)
+                .map_or(0.0, |d| d.excess)
+        };
+        // Sunk 2 cm into the rail: it comes out, no penetration.
+        assert_eq!(depth(DVec3::new(0.2, 0.5, 0.02)), 0.0);
+        // Above the pane (outside every closed piece) and pushed down through
+        // it: as deep as it went past the pane.
+        let through_pane = depth(DVec3::new(0.9, 0.5, 0.09));
+        assert!((through_pane - 0.19).abs() < 1e-6, "{through_pane}");
     }
 }

@@ -164,6 +164,47 @@ pub struct Directions<T> {
     pub lower: T,
 }
 
+impl JointSweep {
+    /// A joint not swept yet: nothing found, nothing measured.
+    pub fn blank(
+        joint: &str,
+        kind: &str,
+        reference: f64,
+        declared: Option<[f64; 2]>,
+    ) -> JointSweep {
+        JointSweep {
+            joint: joint.to_string(),
+            kind: kind.to_string(),
+            declared,
+            reference,
+            free: None,
+            searched: None,
+            first_contact: Directions {
+                upper: None,
+                lower: None,
+            },
+            status: Directions {
+                upper: Status::NotSwept,
+                lower: Status::NotSwept,
+            },
+            penetration: None,
+            contact_class: None,
+            graze: None,
+            blocked_by: Directions {
+                upper: None,
+                lower: None,
+            },
+            reason: None,
+            moving_links: Vec::new(),
+            tolerance_q: 0.0,
+            pairs: 0,
+            samples: 0,
+            pair_tests: 0,
+            time_ms: 0.0,
+        }
+    }
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct JointSweep {
     pub joint: String,
@@ -679,39 +720,16 @@ impl JointContext<'_> {
         let t0 = Instant::now();
         let (q0, t0_tests) = (self.world.pose_queries, self.world.pair_tests);
         let moving: Vec<usize> = self.kin.moving_links(ji);
-        let mut out = JointSweep {
-            joint: j.name.clone(),
-            kind: j.kind.name().to_string(),
-            declared: j.limits.map(|(l, u)| [l, u]),
-            reference: self.reference[ji],
-            free: None,
-            searched: None,
-            first_contact: Directions {
-                upper: None,
-                lower: None,
-            },
-            status: Directions {
-                upper: Status::NotSwept,
-                lower: Status::NotSwept,
-            },
-            penetration: None,
-            contact_class: None,
-            graze: None,
-            blocked_by: Directions {
-                upper: None,
-                lower: None,
-            },
-            reason: None,
-            moving_links: moving
-                .iter()
-                .map(|&l| self.kin.link_names[l].clone())
-                .collect(),
-            tolerance_q: 0.0,
-            pairs: 0,
-            samples: 0,
-            pair_tests: 0,
-            time_ms: 0.0,
-        };
+        let mut out = JointSweep::blank(
+            &j.name,
+            j.kind.name(),
+            self.reference[ji],
+            j.limits.map(|(l, u)| [l, u]),
+        );
+        out.moving_links = moving
+            .iter()
+            .map(|&l| self.kin.link_names[l].clone())
+            .collect();
         let reason = self.unsweepable(j);
         if let Some(r) = reason {
             out.reason = Some(r);
@@ -1035,13 +1053,14 @@ impl JointContext<'_> {
         samples.sort_by(|x, y| ((x - qc) * dir).total_cmp(&((y - qc) * dir)));
         let mut prev: Option<(f64, f64)> = None;
         // Faces are searched `reach` past each point, enough to class the contact; a
-        // depth that fills it is measured again farther out, so that a part passing
+        // depth that fills half of it is measured again farther out, so that a part passing
         // through reads its true depth (up to the moving part's size), not the reach.
         let deepest = self.moving_diagonal(&self.kin.moving_links(ji)).max(reach);
         for q in samples {
             let (mut d, mut pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), reach);
             let mut r = reach;
-            while d >= r - tol && r < deepest {
+            // Half the reach already: a deeper point may lie past it.
+            while d >= 0.5 * r && r < deepest {
                 r = (4.0 * r).min(deepest);
                 (d, pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), r);
             }

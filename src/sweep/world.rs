@@ -74,6 +74,8 @@ pub struct World {
     poses: Vec<Option<Pose>>,
     /// The same in double precision, for the exact triangle tests.
     poses64: Vec<Option<DAffine3>>,
+    /// Every joint's value at the last poses (mimics resolved).
+    values: Vec<f64>,
     pub pose_queries: usize,
     pub pair_tests: usize,
     /// Distance (world units) a vertex must be inside another mesh to count as contained.
@@ -139,6 +141,7 @@ impl World {
             narrow: NarrowPhase::new(),
             poses: vec![None; n],
             poses64: vec![None; n],
+            values: Vec::new(),
             pose_queries: 0,
             pair_tests: 0,
             contain_margin: 0.0,
@@ -256,7 +259,7 @@ impl World {
         let a_to_b = self.poses64[b]?.inverse() * self.poses64[a]?;
         let centroids = [self.centroid(a)?, self.centroid(b)?];
         let parts = [self.part_mesh(a)?, self.part_mesh(b)?];
-        Some(super::depth::SheetPair::new(
+        let mut pair = super::depth::SheetPair::new(
             a,
             b,
             bands,
@@ -266,7 +269,49 @@ impl World {
             tol,
             spacing,
             tol + near as f64,
-        ))
+        );
+        pair.rest_values = self.values.clone();
+        Some(pair)
+    }
+
+    /// How `a` and `b` moved relative to each other since joint values `rest`:
+    /// through the one joint between them that changed, or several.
+    fn path_since(&self, a: usize, b: usize, rest: &[f64]) -> super::depth::Path {
+        use super::depth::Path;
+        let above = |mut l: usize| {
+            let mut joints = Vec::new();
+            // Bounded walk: a malformed tree must not loop.
+            for _ in 0..=self.kin.joints.len() {
+                let Some(j) = self.kin.parent_joint[l] else {
+                    break;
+                };
+                joints.push(j);
+                match &self.kin.joints[j] {
+                    Some(kj) => l = kj.parent,
+                    None => break,
+                }
+            }
+            joints
+        };
+        let (ja, jb) = (above(a), above(b));
+        let mut moved = ja
+            .iter()
+            .filter(|j| !jb.contains(j))
+            .chain(jb.iter().filter(|j| !ja.contains(j)))
+            .filter(|&&j| self.values.get(j) != rest.get(j));
+        match (moved.next(), moved.next()) {
+            (None, _) => Path::Line,
+            (Some(&j), None) => match self.kin.joints[j]
+                .as_ref()
+                .map(|kj| kj.kind.is_rotational())
+            {
+                Some(true) => Path::Arc {
+                    turn: self.values[j] - rest[j],
+                },
+                _ => Path::Line,
+            },
+            _ => Path::Chord,
+        }
     }
 
     /// The whole collision mesh of `l`, in its frame.
@@ -288,7 +333,13 @@ impl World {
         reach: f64,
     ) -> Option<super::depth::Deepest> {
         let (pa, pb) = (self.poses64[sp.a]?, self.poses64[sp.b]?);
-        sp.deepest(&pa, &pb, tol, reach)
+        sp.deepest(
+            &pa,
+            &pb,
+            self.path_since(sp.a, sp.b, &sp.rest_values),
+            tol,
+            reach,
+        )
     }
 
     /// Measures the open-shell rest pair `a`–`b` by depth at the current poses:
@@ -322,7 +373,13 @@ impl World {
         self.pair_tests += 1;
         let sp = self.sheet_pairs.get(i)?;
         let (pa, pb) = (self.poses64[sp.a]?, self.poses64[sp.b]?);
-        sp.deepest(&pa, &pb, tol, reach)
+        sp.deepest(
+            &pa,
+            &pb,
+            self.path_since(sp.a, sp.b, &sp.rest_values),
+            tol,
+            reach,
+        )
     }
 
     /// Distance between the world boxes of sheet pair `i`'s two bands.
@@ -376,6 +433,7 @@ impl World {
     /// GJK tests on every overlapping pair were most of the cost (measured on PR2).
     pub fn pose_links(&mut self, q: &[f64]) {
         let poses = self.kin.link_poses(q);
+        self.values = self.kin.resolve(q);
         for (link, body) in self.body_of.iter().enumerate() {
             let (Some(body), Some(Some(p))) = (body, poses.get(link)) else {
                 continue;
