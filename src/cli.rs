@@ -200,6 +200,16 @@ pub struct SimArgs {
     /// Simulation steps per second.
     #[arg(long, default_value_t = crate::sim::settle::SettleOptions::default().rate)]
     pub rate: f64,
+    /// One convex hull per collision element, no convex decomposition (faster; what a
+    /// simulator given the hulls sees).
+    #[arg(long)]
+    pub convex_hulls: bool,
+    /// VHACD voxel resolution for the convex decomposition (8–256).
+    #[arg(long, default_value_t = crate::sim::collider::DecomposeOptions::default().resolution)]
+    pub decompose_resolution: u32,
+    /// At most this many convex parts per decomposed collision element (1–1024).
+    #[arg(long, default_value_t = crate::sim::collider::DecomposeOptions::default().max_parts)]
+    pub max_parts: u32,
 }
 
 #[derive(clap::Args, Debug)]
@@ -251,6 +261,15 @@ impl SimArgs {
         if self.rate != d.settle.rate {
             out.push("--rate");
         }
+        if self.convex_hulls {
+            out.push("--convex-hulls");
+        }
+        if self.decompose_resolution != d.build.decompose.resolution {
+            out.push("--decompose-resolution");
+        }
+        if self.max_parts != d.build.decompose.max_parts {
+            out.push("--max-parts");
+        }
         out
     }
 
@@ -265,11 +284,29 @@ impl SimArgs {
         positive("--density", self.density)?;
         positive("--settle-seconds", self.settle_seconds)?;
         positive("--rate", self.rate)?;
+        if !(8..=256).contains(&self.decompose_resolution) {
+            return Err(format!(
+                "--decompose-resolution must be between 8 and 256, got {}",
+                self.decompose_resolution
+            ));
+        }
+        if !(1..=1024).contains(&self.max_parts) {
+            return Err(format!(
+                "--max-parts must be between 1 and 1024, got {}",
+                self.max_parts
+            ));
+        }
         Ok(crate::sim::SimOptions {
             density: self.density,
             build: crate::sim::build::BuildOptions {
                 floating: self.floating,
                 all_pairs: self.all_pairs,
+                decompose: crate::sim::collider::DecomposeOptions {
+                    enabled: !self.convex_hulls,
+                    resolution: self.decompose_resolution,
+                    max_parts: self.max_parts,
+                    ..Default::default()
+                },
                 ..Default::default()
             },
             settle: crate::sim::settle::SettleOptions {

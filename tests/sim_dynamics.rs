@@ -316,3 +316,105 @@ fn check_refuses_dynamics_flags_without_simulate() {
     // A flag at its default changes nothing, so it is no error.
     assert_eq!(check(&["--rate", "240"]).status.code(), Some(0));
 }
+
+/// A block resting in the hollow of a U-shaped part, 2 cm clear of it on every side:
+/// the U's single convex hull fills the hollow and swallows the block, so a
+/// hull-only build (what a simulator given hulls sees) overlaps at rest; the convex
+/// decomposition splits the U into its base and two walls and leaves the block clear.
+/// The block hangs from the root through a massless carriage (two prismatic joints),
+/// so the pair is not a parent–child pair that simulators leave out.
+fn u_with_a_block(dir: &Path) -> Asset {
+    use articheck::scenario::builder::{AssetSpec, Cuboid, JointSpec};
+    use glam::DVec3;
+    let b = |lo: [f64; 3], hi: [f64; 3]| Cuboid::new(DVec3::from(lo), DVec3::from(hi));
+    let mut spec = AssetSpec {
+        name: "u_block".into(),
+        ..Default::default()
+    };
+    spec.link(
+        "cup",
+        vec![
+            // 1 mm wider than the walls, so no corner of the base is a wall's too:
+            // the three boxes then form a closed surface with an exact volume.
+            b([-0.001, 0.0, 0.0], [0.301, 0.1, 0.05]),
+            b([0.0, 0.0, 0.05], [0.05, 0.1, 0.3]),
+            b([0.25, 0.0, 0.05], [0.3, 0.1, 0.3]),
+        ],
+    );
+    spec.link("carriage", vec![]);
+    spec.link("block", vec![b([0.07, 0.02, 0.07], [0.23, 0.08, 0.25])]);
+    spec.joint(
+        JointSpec::new("slide_x", "prismatic", "cup", "carriage")
+            .axis(DVec3::X)
+            .limits(-0.5, 0.5),
+    );
+    spec.joint(
+        JointSpec::new("slide_z", "prismatic", "carriage", "block")
+            .axis(DVec3::Z)
+            .limits(-0.5, 0.5),
+    );
+    let urdf = spec
+        .write(&dir.join("u_block"), &serde_json::json!({}))
+        .unwrap();
+    Asset::load(&urdf, &LoadOptions::default()).unwrap()
+}
+
+#[test]
+fn a_concave_part_overlaps_its_neighbour_as_a_hull_and_not_as_a_decomposition() {
+    let tmp = tempfile::tempdir().unwrap();
+    let asset = u_with_a_block(tmp.path());
+    let run = |decompose: bool| {
+        let mut options = sim::SimOptions {
+            settle: sim::settle::SettleOptions {
+                duration: 0.5,
+                rate: 240.0,
+            },
+            ..Default::default()
+        };
+        options.build.decompose.enabled = decompose;
+        sim::simulate(&asset, &options, None).unwrap()
+    };
+    let hull = run(false);
+    let cup = hull.colliders.iter().find(|c| c.link == "cup").unwrap();
+    assert_eq!((cup.method, cup.colliders), ("convex-hull", 1));
+    // Solid 0.3·0.1·0.05 + 2·0.05·0.1·0.25 = 0.004 m³ in a 0.3·0.1·0.3 = 0.009 m³ hull.
+    assert!(
+        (cup.volume_ratio.unwrap() - 4.0 / 9.0).abs() < 2e-3,
+        "{cup:?}"
+    );
+    // The hull's face across the top of the hollow is 0.1 m from the nearest wall's
+    // and 0.25 m above the base: its centre lies 0.1 m from any matter.
+    assert!((cup.excess.unwrap() - 0.1).abs() < 0.01, "{cup:?}");
+    let s = hull.settle.as_ref().unwrap();
+    // Overlapped 8 cm deep, the block is not thrown here (its motors hold it and
+    // rapier resolves the hidden overlap gently): the finding is the overlap itself,
+    // which a simulator's contact would act on as soon as the block moved.
+    let pair = s.pairs.first().expect("the hull swallows the block");
+    eprintln!(
+        "hull: exploded {} peak {:.3} m/s, energy growth {:.4} J; pair {:?} {:.4} m",
+        s.exploded, s.peak_speed.linear, s.energy_growth, pair.links, pair.depth
+    );
+    assert_eq!(pair.links, ["cup".to_string(), "block".to_string()]);
+    assert!(pair.depth > 0.05, "{pair:?}");
+
+    let parts = run(true);
+    let cup = parts.colliders.iter().find(|c| c.link == "cup").unwrap();
+    assert_eq!(cup.method, "convex-decomposition", "{cup:?}");
+    assert!(cup.colliders >= 3, "{cup:?}");
+    // Parts are hulls of the surface clipped to their voxels (0.3 / 64 ≈ 4.7 mm), so
+    // each may reach a voxel or two into its neighbour's space: measured 0.94 and
+    // 7.4 mm, well inside the 2 cm gap.
+    assert!(cup.volume_ratio.unwrap() > 0.9, "{cup:?}");
+    assert!(cup.hausdorff.unwrap() < 0.012, "{cup:?}");
+    let block = parts.colliders.iter().find(|c| c.link == "block").unwrap();
+    assert_eq!(block.method, "convex-hull");
+    let s = parts.settle.as_ref().unwrap();
+    assert!(
+        s.pairs.is_empty() && !s.exploded,
+        "{:?}",
+        (&s.pairs, &s.peak_speed)
+    );
+    // The only motion is the motor's own sag, g/ω² = 2.5 mm at 10 Hz, reached at
+    // about (g/ω)/e ≈ 0.06 m/s.
+    assert!(s.peak_speed.linear < 0.1, "{:?}", s.peak_speed);
+}

@@ -62,3 +62,35 @@ fn every_shared_asset_simulates_without_a_panic_and_names_its_computed_links() {
     }
     assert!(computed_total > 50, "{computed_total}");
 }
+
+/// The shared stapler and HyQ exploded in the settle test while each collision element
+/// was one convex hull (the stapler's base hull sat 0.27 m into its arm, HyQ's trunk
+/// hull 3.5 cm into both upper legs; neither pair touches in the sweep). With the
+/// convex decomposition they settle, 2 s at 240 Hz.
+#[test]
+fn the_stapler_and_hyq_settle_with_decomposed_colliders() {
+    let Some(root) = common::shared_assets() else {
+        return;
+    };
+    for rel in [
+        "kitchen-models/103104_stapler/mobility.urdf",
+        "example-robot-data/hyq/example-robot-data/robots/hyq_description/robots/hyq_no_sensors.urdf",
+    ] {
+        let asset = Asset::load(&root.join(rel), &LoadOptions::default()).unwrap();
+        let d = sim::simulate(&asset, &sim::SimOptions::default(), None).unwrap();
+        let s = d.settle.as_ref().unwrap();
+        assert!(!s.exploded && s.pairs.is_empty(), "{rel}: {s:?}");
+        assert!(
+            d.colliders
+                .iter()
+                .any(|c| c.method == "convex-decomposition"),
+            "{rel}"
+        );
+        for c in &d.colliders {
+            assert!(
+                c.hausdorff.is_some_and(f64::is_finite) && c.colliders >= c.elements,
+                "{rel}: {c:?}"
+            );
+        }
+    }
+}

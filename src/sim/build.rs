@@ -1,13 +1,14 @@
 //! The asset as a rapier multibody: one rigid body per group of links welded by fixed
 //! joints, a reduced-coordinate joint per revolute/prismatic/continuous joint, convex
-//! hulls as colliders.
+//! colliders (see [`super::collider`]).
 //!
 //! Choices a simulator user needs to know, because they change what the dynamics see:
 //! * Fixed joints are welded: the child's mass and colliders join its parent's body
 //!   (MuJoCo and PyBullet do the same with fixed links).
-//! * Colliders are the convex hull of each collision element, not a convex
-//!   decomposition: VHACD on a 1M-triangle cabinet takes minutes. The fit (solid volume
-//!   over hull volume, when the element is closed) says how much space the hull adds.
+//! * Colliders are convex: each collision element's hull when the hull stays close
+//!   to the element's matter (1 % of the element's size, or 0.5 % of the asset's),
+//!   else a VHACD convex decomposition ([`super::collider`]). `ColliderFit` says
+//!   which, and how well it fits.
 //! * Links with no mass at all get 1e-6 of the asset's mass (at least 1 g), because a
 //!   massless body in a reduced-coordinate chain makes the mass matrix singular.
 //! * rapier gives every angular DoF a default damping of 0.1; it is replaced by the
@@ -31,6 +32,7 @@ pub struct BuildOptions {
     /// Natural frequency (Hz) and damping ratio of the holding position motors.
     pub motor_hz: f64,
     pub motor_damping_ratio: f64,
+    pub decompose: super::collider::DecomposeOptions,
 }
 
 impl Default for BuildOptions {
@@ -40,21 +42,37 @@ impl Default for BuildOptions {
             all_pairs: false,
             motor_hz: 10.0,
             motor_damping_ratio: 1.0,
+            decompose: Default::default(),
         }
     }
 }
 
-/// How well a link's hull colliders fit its geometry.
+/// What the simulator sees of a link's collision geometry, and how well it fits.
 #[derive(Clone, Debug, Serialize)]
 pub struct ColliderFit {
     pub link: String,
+    /// Convex colliders (parts) in all.
     pub colliders: usize,
-    /// `convex-hull` (one per collision element).
+    /// Collision elements (or visual ones, for a link without collision geometry).
+    pub elements: usize,
+    /// `convex-hull` when every element kept its single hull, `convex-decomposition`
+    /// when at least one was decomposed (VHACD).
     pub method: &'static str,
-    /// Solid volume / hull volume over the link's closed elements (1 for convex
+    pub decomposed_elements: usize,
+    /// Solid volume / collider volume over the link's closed elements (1 for convex
     /// parts; 0.5 means the simulator sees twice the volume); null when no element
     /// is closed.
     pub volume_ratio: Option<f64>,
+    /// m: the farthest sample of the colliders' surface from the geometry's matter
+    /// (the inside of a closed element, the sheet of an open one): where the
+    /// simulator sees matter that is not there.
+    pub excess: Option<f64>,
+    /// m: the farthest geometry vertex outside every collider (detail it does not see).
+    pub missed: Option<f64>,
+    /// max(excess, missed): a sampled two-sided Hausdorff distance.
+    pub hausdorff: Option<f64>,
+    /// Wall time of the link's decompositions (ms).
+    pub decompose_ms: f64,
 }
 
 pub struct SimJoint {
@@ -206,8 +224,10 @@ pub fn build(
     for (bi, b) in bodies.iter().enumerate() {
         for &l in &b.links {
             let pose_in_body = carrier[l].unwrap().1;
-            let mut count = 0;
-            let (mut solid, mut hull_volume) = (0.0, 0.0);
+            let (mut count, mut elements, mut decomposed) = (0, 0, 0);
+            let (mut solid, mut closed_collider_volume) = (0.0, 0.0);
+            let (mut excess, mut missed): (Option<f64>, Option<f64>) = (None, None);
+            let mut decompose_seconds = 0.0;
             let role = if asset
                 .link_geometry(l, GeometryRole::Collision)
                 .next()
@@ -222,31 +242,56 @@ pub fn build(
                 let points: Vec<Vec3> = m
                     .vertices
                     .iter()
-                    .filter(|v| v.is_finite())
                     .map(|v| pose_in_body.transform_point3(v.as_dvec3()).as_vec3())
                     .collect();
-                let Some(shape) = SharedShape::convex_hull(&points) else {
+                let Some(fit) =
+                    super::collider::fit(&points, &m.triangles, diagonal, &options.decompose)
+                else {
                     continue;
                 };
-                let hull_mp = shape.mass_properties(1.0);
-                if let Some(exact) = exact_volume(m) {
-                    solid += exact;
-                    hull_volume += hull_mp.mass() as f64;
+                elements += 1;
+                decomposed += usize::from(fit.decomposed);
+                decompose_seconds += fit.decompose_seconds;
+                if let Some(v) = fit.solid_volume {
+                    solid += v;
+                    closed_collider_volume += fit.volume;
                 }
-                let h = world.insert_collider(
-                    ColliderBuilder::new(shape).density(0.0).friction(0.5),
-                    Some(b.handle),
-                );
-                collider_body.insert(h, bi);
-                collider_link.insert(h, l);
-                count += 1;
+                let max = |a: Option<f64>, b: Option<f64>| match (a, b) {
+                    (Some(x), Some(y)) => Some(x.max(y)),
+                    (x, y) => x.or(y),
+                };
+                excess = max(excess, fit.excess);
+                missed = max(missed, fit.missed);
+                for shape in fit.shapes {
+                    let h = world.insert_collider(
+                        ColliderBuilder::new(shape).density(0.0).friction(0.5),
+                        Some(b.handle),
+                    );
+                    collider_body.insert(h, bi);
+                    collider_link.insert(h, l);
+                    count += 1;
+                }
             }
             if count > 0 {
                 fits.push(ColliderFit {
                     link: kin.link_names[l].clone(),
                     colliders: count,
-                    method: "convex-hull",
-                    volume_ratio: (hull_volume > 0.0).then(|| solid / hull_volume),
+                    elements,
+                    method: if decomposed > 0 {
+                        "convex-decomposition"
+                    } else {
+                        "convex-hull"
+                    },
+                    decomposed_elements: decomposed,
+                    volume_ratio: (closed_collider_volume > 0.0)
+                        .then(|| solid / closed_collider_volume),
+                    excess,
+                    missed,
+                    hausdorff: match (excess, missed) {
+                        (Some(e), Some(m)) => Some(e.max(m)),
+                        (e, m) => e.or(m),
+                    },
+                    decompose_ms: (decompose_seconds * 1e6).round() / 1e3,
                 });
             }
         }
@@ -464,19 +509,6 @@ impl SimModel {
 fn to_pose(t: &DAffine3) -> Pose {
     let (_, r, tr) = t.to_scale_rotation_translation();
     Pose::from_parts(tr.as_vec3(), r.normalize().as_quat())
-}
-
-/// The volume a closed element encloses, when it does.
-fn exact_volume(mesh: &crate::mesh::TriMesh) -> Option<f64> {
-    let welded = crate::mesh::weld_vertices(mesh);
-    let n = welded.vertices.len() as u32;
-    if welded.triangles.iter().flatten().any(|&i| i >= n)
-        || !crate::sweep::topology::is_closed(&welded.triangles)
-    {
-        return None;
-    }
-    let v: Vec<DVec3> = welded.vertices.iter().map(|p| p.as_dvec3()).collect();
-    MassProperties::of_closed_surface(&v, &welded.triangles, 1.0).map(|p| p.mass)
 }
 
 /// Over the geometry, the link origins and the centres of mass (an arm described by

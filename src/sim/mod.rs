@@ -7,6 +7,7 @@
 //! the file), [`rules`] (the D codes).
 
 pub mod build;
+pub mod collider;
 pub mod hold;
 pub mod importers;
 pub mod inertial;
@@ -54,7 +55,10 @@ pub struct MassRatio {
 
 #[derive(Clone, Debug, Serialize)]
 pub struct DynamicsTiming {
+    /// Includes `decompose`.
     pub build: f64,
+    /// The convex decompositions of the colliders.
+    pub decompose: f64,
     pub settle: f64,
     pub total: f64,
 }
@@ -145,6 +149,7 @@ pub fn simulate(
         }
     }
     let ms = |d: std::time::Duration| (d.as_secs_f64() * 1e6).round() / 1e3;
+    let decompose_ms = (model.fits.iter().map(|f| f.decompose_ms).sum::<f64>() * 1e3).round() / 1e3;
     Some(Dynamics {
         density: options.density,
         gravity: hold::GRAVITY,
@@ -159,6 +164,7 @@ pub fn simulate(
         welded_unsupported: model.welded_unsupported.clone(),
         time_ms: DynamicsTiming {
             build: ms(t_build),
+            decompose: decompose_ms,
             settle: ms(t_settle),
             total: ms(t0.elapsed()),
         },

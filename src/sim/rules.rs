@@ -133,7 +133,15 @@ pub fn diagnostics(asset: &Asset, d: &Dynamics) -> Vec<Diagnostic> {
                     }
                 ),
                 None if s.non_finite => "; the state became non-finite".to_string(),
-                None => String::new(),
+                None => match s.peak_contacts.first() {
+                    // No deep overlap at rest: name what the fastest link was touching
+                    // when it peaked, the likeliest thrower.
+                    Some(p) => format!(
+                        "; no pair overlaps deeply at rest; at its peak it touched: `{}`–`{}` ({:.4} m deep)",
+                        p.links[0], p.links[1], p.depth
+                    ),
+                    None => String::new(),
+                },
             };
             let subject = match s.pairs.first() {
                 Some(p) => Subject::LinkPair(p.links[0].clone(), p.links[1].clone()),

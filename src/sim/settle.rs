@@ -92,6 +92,11 @@ pub struct Settle {
     pub non_finite: bool,
     pub threshold: Threshold,
     pub pairs: Vec<RestPair>,
+    /// The link pairs in contact with the fastest link when it reached its peak speed
+    /// (deepest first; `depth` < 0 is a gap within rapier's contact prediction): what
+    /// threw it, when no pair overlaps deeply at rest (a shallow overlap the solver
+    /// amplifies, a link pushed by a neighbour's motor).
+    pub peak_contacts: Vec<RestPair>,
     /// Simulated seconds per wall-clock second.
     pub realtime_factor: f64,
     /// q(t) of every simulated joint, for the HTML plot.
@@ -104,6 +109,12 @@ pub struct Settle {
 /// they are the start pose's. (Running the collision pipeline on its own before the
 /// first step consumes rapier's change tracking and leaves the bodies unsimulated.)
 pub fn rest_pairs(model: &SimModel, depth_floor: f64) -> Vec<RestPair> {
+    contact_pairs(model, depth_floor, None)
+}
+
+/// Contact pairs deeper than `depth_floor`, one per link pair, deepest first; only
+/// those touching body `body` when given.
+fn contact_pairs(model: &SimModel, depth_floor: f64, body: Option<usize>) -> Vec<RestPair> {
     let mut best: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
     for pair in model.world.narrow_phase.contact_pairs() {
         let (Some(&a), Some(&b)) = (
@@ -112,13 +123,19 @@ pub fn rest_pairs(model: &SimModel, depth_floor: f64) -> Vec<RestPair> {
         ) else {
             continue;
         };
+        if let Some(body) = body {
+            let on = |c| model.collider_body.get(&c) == Some(&body);
+            if !on(pair.collider1) && !on(pair.collider2) {
+                continue;
+            }
+        }
         let Some((_, c)) = pair.find_deepest_contact() else {
             continue;
         };
         let depth = -(c.dist as f64);
         if depth > depth_floor {
             let key = (a.min(b), a.max(b));
-            let e = best.entry(key).or_insert(0.0);
+            let e = best.entry(key).or_insert(f64::NEG_INFINITY);
             *e = e.max(depth);
         }
     }
@@ -181,13 +198,15 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
     let mut non_finite = false;
     let t0 = Instant::now();
     let mut pairs = Vec::new();
+    let mut peak_contacts = Vec::new();
     for step in 1..=steps {
         model.world.step();
         if step == 1 {
             // Deeper than a thousandth of the asset, or a millimetre: not a resting touch.
             pairs = rest_pairs(model, (1e-3 * model.diagonal).max(1e-3));
         }
-        for b in &model.bodies {
+        let mut new_peak = None;
+        for (bi, b) in model.bodies.iter().enumerate() {
             let Some(rb) = model.world.bodies.get(b.handle) else {
                 continue;
             };
@@ -199,8 +218,12 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
             if v > peak_lin {
                 peak_lin = v;
                 peak_link = Some(model.link_names[b.link].clone());
+                new_peak = Some(bi);
             }
             peak_ang = peak_ang.max(w);
+        }
+        if let Some(bi) = new_peak {
+            peak_contacts = contact_pairs(model, f64::NEG_INFINITY, Some(bi));
         }
         let q = model.joint_values();
         for (ji, (now, then)) in q.iter().zip(&start).enumerate() {
@@ -251,6 +274,7 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
         non_finite,
         threshold,
         pairs,
+        peak_contacts,
         realtime_factor: if wall > 0.0 {
             options.duration / wall
         } else {
