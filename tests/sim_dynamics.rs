@@ -418,3 +418,67 @@ fn a_concave_part_overlaps_its_neighbour_as_a_hull_and_not_as_a_decomposition() 
     // about (g/ω)/e ≈ 0.06 m/s.
     assert!(s.peak_speed.linear < 0.1, "{:?}", s.peak_speed);
 }
+
+/// Two arms on vertical hinges (gravity does not load them), the second a mimic of
+/// the first with multiplier −0.5 and offset 0.1 rad, as a gripper's fingers are.
+/// Only the leader's motor is driven; the follower has none and moves through the
+/// rapier DoF coupling alone.
+#[test]
+fn a_mimic_follower_tracks_multiplier_times_the_leader_plus_offset() {
+    use articheck::scenario::builder::{AssetSpec, Cuboid, JointSpec};
+    use glam::DVec3;
+    let tmp = tempfile::tempdir().unwrap();
+    let b = |lo: [f64; 3], hi: [f64; 3]| Cuboid::new(DVec3::from(lo), DVec3::from(hi));
+    let mut spec = AssetSpec {
+        name: "mimic".into(),
+        ..Default::default()
+    };
+    spec.link("base", vec![b([-0.05, -0.05, -0.1], [0.05, 1.05, -0.05])]);
+    spec.link(
+        "leader_arm",
+        vec![b([0.05, -0.02, -0.02], [0.3, 0.02, 0.02])],
+    );
+    spec.link(
+        "follower_arm",
+        vec![b([0.05, -0.02, -0.02], [0.3, 0.02, 0.02])],
+    );
+    spec.joint(
+        JointSpec::new("lead", "revolute", "base", "leader_arm")
+            .axis(DVec3::Z)
+            .limits(-2.0, 2.0),
+    );
+    spec.joint(
+        JointSpec::new("follow", "revolute", "base", "follower_arm")
+            .at(DVec3::new(0.0, 1.0, 0.0))
+            .axis(DVec3::Z)
+            .limits(-2.0, 2.0)
+            .mimic("lead", -0.5, 0.1),
+    );
+    let urdf = spec
+        .write(&tmp.path().join("mimic"), &serde_json::json!({}))
+        .unwrap();
+    let asset = Asset::load(&urdf, &LoadOptions::default()).unwrap();
+    let kin = asset.kinematics.as_ref().unwrap();
+    let (lead, follow) = (kin.joint_index["lead"], kin.joint_index["follow"]);
+    let (mut model, _) = sim::build_at(&asset, 1000.0, &[], &BuildOptions::default()).unwrap();
+    assert!(model.joints[follow].as_ref().unwrap().follower);
+    let q0 = model.joint_values();
+    assert!(
+        q0[lead].abs() < 1e-6 && (q0[follow] - 0.1).abs() < 1e-6,
+        "{q0:?}"
+    );
+    for target in [0.8, -1.2] {
+        model.set_motor(lead, Some(target), 10.0, 1.0);
+        for _ in 0..480 {
+            model.world.step();
+        }
+        let q = model.joint_values();
+        let want = -0.5 * q[lead] + 0.1;
+        eprintln!(
+            "leader {:.5} (target {target}), follower {:.5}, −0.5·q + 0.1 = {want:.5}",
+            q[lead], q[follow]
+        );
+        assert!((q[lead] - target).abs() < 1e-3, "{q:?}");
+        assert!((q[follow] - want).abs() < 1e-3, "{q:?} vs {want}");
+    }
+}
