@@ -210,6 +210,12 @@ pub struct SimArgs {
     /// At most this many convex parts per decomposed collision element (1–1024).
     #[arg(long, default_value_t = crate::sim::collider::DecomposeOptions::default().max_parts)]
     pub max_parts: u32,
+    /// Skip the reach test (each joint driven to each limit and back).
+    #[arg(long)]
+    pub no_reach: bool,
+    /// Seconds allowed for each leg of the reach test.
+    #[arg(long, default_value_t = crate::sim::reach::ReachOptions::default().seconds)]
+    pub reach_seconds: f64,
 }
 
 #[derive(clap::Args, Debug)]
@@ -270,6 +276,12 @@ impl SimArgs {
         if self.max_parts != d.build.decompose.max_parts {
             out.push("--max-parts");
         }
+        if self.no_reach {
+            out.push("--no-reach");
+        }
+        if self.reach_seconds != crate::sim::reach::ReachOptions::default().seconds {
+            out.push("--reach-seconds");
+        }
         out
     }
 
@@ -284,6 +296,7 @@ impl SimArgs {
         positive("--density", self.density)?;
         positive("--settle-seconds", self.settle_seconds)?;
         positive("--rate", self.rate)?;
+        positive("--reach-seconds", self.reach_seconds)?;
         if !(8..=256).contains(&self.decompose_resolution) {
             return Err(format!(
                 "--decompose-resolution must be between 8 and 256, got {}",
@@ -315,6 +328,9 @@ impl SimArgs {
             },
             pose,
             run_settle: true,
+            reach: (!self.no_reach).then_some(crate::sim::reach::ReachOptions {
+                seconds: self.reach_seconds,
+            }),
         })
     }
 }

@@ -64,10 +64,15 @@ pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Opt
     ));
     let t_sweep = t0.elapsed() - t_load - t_checks;
     let dynamics = options.simulate.as_ref().and_then(|o| {
-        let rest: Option<Vec<[String; 2]>> = sweep
-            .as_ref()
-            .map(|s| s.rest_contacts.iter().map(|r| r.links.clone()).collect());
-        crate::sim::simulate(&asset, o, rest.as_deref())
+        let facts = sweep.as_ref().map(|s| crate::sim::SweepFacts {
+            rest_contacts: s.rest_contacts.iter().map(|r| r.links.clone()).collect(),
+            free: s
+                .sweeps
+                .iter()
+                .filter_map(|j| Some((j.joint.clone(), j.free?)))
+                .collect(),
+        });
+        crate::sim::simulate(&asset, o, facts.as_ref())
     });
     if let Some(d) = &dynamics {
         diagnostics.extend(crate::sim::rules::diagnostics(&asset, d));

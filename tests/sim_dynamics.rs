@@ -482,3 +482,83 @@ fn a_mimic_follower_tracks_multiplier_times_the_leader_plus_offset() {
         assert!((q[follow] - want).abs() < 1e-3, "{q:?} vs {want}");
     }
 }
+
+/// A 1 kg point-like bob 0.5 m below a horizontal hinge: lifting it to horizontal
+/// (the upper limit, π/2) takes m·g·l = 4.905 N·m at the end. With effort E = m g l / 2
+/// the motor, saturated from the start and undamped while saturated, swings the bob
+/// up to where its work equals the potential gained, E·q = m g l (1 − cos q), at
+/// q* = 1.1092 rad, and back: the reach test says the effort limit stopped it short.
+/// With effort 2 m g l it gets there.
+fn pendulum_arm(dir: &Path, effort: f64) -> Asset {
+    let urdf = format!(
+        r#"<robot name="arm"><link name="base"/>
+        <link name="arm">
+          <inertial><origin xyz="0 0 -0.5"/><mass value="1"/>
+            <inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>
+          <collision><origin xyz="0 0 -0.5"/><geometry><box size="0.05 0.05 0.05"/></geometry></collision>
+        </link>
+        <joint name="shoulder" type="revolute"><parent link="base"/><child link="arm"/>
+          <axis xyz="0 1 0"/><limit lower="-0.1" upper="1.5707963267948966" effort="{effort}" velocity="20"/></joint>
+        </robot>"#
+    );
+    let path = dir.join(format!("arm_{effort}.urdf"));
+    std::fs::write(&path, urdf).unwrap();
+    Asset::load(&path, &LoadOptions::default()).unwrap()
+}
+
+#[test]
+fn reach_an_arm_too_weak_for_its_weight_stops_short_and_a_strong_one_gets_there() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mgl = 9.81 * 0.5;
+    let options = sim::SimOptions {
+        settle: sim::settle::SettleOptions {
+            duration: 0.25,
+            rate: 240.0,
+        },
+        reach: Some(Default::default()),
+        ..Default::default()
+    };
+    let upper = |effort: f64| {
+        let asset = pendulum_arm(tmp.path(), effort);
+        let d = sim::simulate(&asset, &options, None).unwrap();
+        assert!(d.reach_skipped.is_none(), "{:?}", d.reach_skipped);
+        assert_eq!(d.reach.len(), 2, "{:?}", d.reach);
+        let diags = sim::rules::diagnostics(&asset, &d);
+        let r = d
+            .reach
+            .iter()
+            .find(|r| r.direction == "upper")
+            .unwrap()
+            .clone();
+        eprintln!("effort {effort}: {r:?}");
+        (r, diags)
+    };
+    let (weak, diags) = upper(0.5 * mgl);
+    assert_eq!(
+        weak.stopped_by,
+        Some(sim::reach::StoppedBy::Effort),
+        "{weak:?}"
+    );
+    // Newton on 0.5 q − 1 + cos q = 0.
+    let mut stall = 1.1f64;
+    for _ in 0..20 {
+        stall -= (0.5 * stall - 1.0 + stall.cos()) / (0.5 - stall.sin());
+    }
+    assert!(
+        (weak.reached - stall).abs() < 5e-3,
+        "{} vs {stall}",
+        weak.reached
+    );
+    assert!(weak.time.is_none() && weak.back.abs() < 0.02, "{weak:?}");
+    let d010 = diags.iter().find(|x| x.code == "D010").expect("D010");
+    assert!(d010.message.contains("effort limit"), "{}", d010.message);
+
+    let (strong, diags) = upper(2.0 * mgl);
+    assert_eq!(strong.stopped_by, None, "{strong:?}");
+    assert!(
+        (strong.reached - std::f64::consts::FRAC_PI_2).abs() <= strong.tolerance,
+        "{strong:?}"
+    );
+    assert!(strong.time.is_some_and(|t| t < 2.0), "{strong:?}");
+    assert!(diags.iter().all(|x| x.code != "D010"));
+}

@@ -77,5 +77,33 @@ pub fn table(d: &Dynamics) -> String {
             );
         }
     }
+    if let Some(why) = &d.reach_skipped {
+        let _ = writeln!(s, "    reach: not run: {why}");
+    }
+    if !d.reach.is_empty() {
+        let _ = writeln!(s, "    reach (driven to each limit and back, others held):");
+        for r in &d.reach {
+            let how = match (r.stopped_by, r.time) {
+                (None, Some(t)) => format!("reached in {t:.3} s"),
+                (Some(by), _) => format!(
+                    "SHORT: {}{}",
+                    serde_json::to_value(by)
+                        .ok()
+                        .and_then(|v| v.as_str().map(str::to_string))
+                        .unwrap_or_default(),
+                    r.pair
+                        .as_ref()
+                        .map(|p| format!(" {} – {}", p[0], p[1]))
+                        .unwrap_or_default()
+                ),
+                (None, None) => String::new(),
+            };
+            let _ = writeln!(
+                s,
+                "      {:<24} {:<5} target {:>9.4}  reached {:>9.4}  back {:>9.4}  {how}",
+                r.joint, r.direction, r.target, r.reached, r.back
+            );
+        }
+    }
     s
 }

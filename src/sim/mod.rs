@@ -12,6 +12,7 @@ pub mod hold;
 pub mod importers;
 pub mod inertial;
 pub mod mass;
+pub mod reach;
 pub mod rules;
 pub mod run;
 pub mod settle;
@@ -30,6 +31,17 @@ pub struct SimOptions {
     pub pose: Vec<(String, f64)>,
     /// Run the settle simulation (hold and mass properties are always computed).
     pub run_settle: bool,
+    /// Run the reach test after the settle (`None`: skip it).
+    pub reach: Option<reach::ReachOptions>,
+}
+
+/// What the sweep found, for the dynamics to be tied to.
+#[derive(Clone, Debug, Default)]
+pub struct SweepFacts {
+    /// Link pairs touching or overlapping at rest.
+    pub rest_contacts: Vec<[String; 2]>,
+    /// Per joint name, the kinematically free interval.
+    pub free: Vec<(String, [f64; 2])>,
 }
 
 impl Default for SimOptions {
@@ -40,6 +52,7 @@ impl Default for SimOptions {
             settle: settle::SettleOptions::default(),
             pose: Vec::new(),
             run_settle: true,
+            reach: None,
         }
     }
 }
@@ -60,6 +73,7 @@ pub struct DynamicsTiming {
     /// The convex decompositions of the colliders.
     pub decompose: f64,
     pub settle: f64,
+    pub reach: f64,
     pub total: f64,
 }
 
@@ -71,6 +85,10 @@ pub struct Dynamics {
     pub floating: bool,
     pub all_pairs: bool,
     pub settle: Option<settle::Settle>,
+    /// Each movable joint driven to each limit and back (empty when not run).
+    pub reach: Vec<reach::Reach>,
+    /// Why the reach test did not run when asked (the settle exploded).
+    pub reach_skipped: Option<String>,
     pub hold: Vec<hold::Hold>,
     pub mass_properties: Vec<inertial::LinkMass>,
     pub colliders: Vec<build::ColliderFit>,
@@ -85,13 +103,15 @@ pub struct Dynamics {
     pub roots: Vec<String>,
 }
 
-/// Mass properties, hold torques and (unless `run_settle` is off) the settle test.
-/// `rest_contacts`: the sweep's rest pairs, to say whether an exploding pair is one.
+/// Mass properties, hold torques, (unless `run_settle` is off) the settle test and
+/// (with `reach`) the reach test. `sweep`: what the sweep found, to say whether an
+/// exploding pair is a rest contact and whether a joint reaches its free interval.
 pub fn simulate(
     asset: &Asset,
     options: &SimOptions,
-    rest_contacts: Option<&[[String; 2]]>,
+    sweep: Option<&SweepFacts>,
 ) -> Option<Dynamics> {
+    let rest_contacts = sweep.map(|s| s.rest_contacts.as_slice());
     let t0 = Instant::now();
     let kin = asset.kinematics.as_ref()?;
     let robot = asset.robot.as_ref()?;
@@ -127,6 +147,31 @@ pub fn simulate(
         s
     });
     let t_settle = t0.elapsed() - t_build;
+    let mut reach_skipped = None;
+    let reach = match (&options.reach, &settle) {
+        (Some(_), Some(s)) if s.exploded => {
+            // Driving joints in a model that flew apart measures nothing.
+            reach_skipped = Some("the settle test exploded".to_string());
+            Vec::new()
+        }
+        (Some(r), Some(_)) => {
+            let cx = reach::ReachContext {
+                kin,
+                masses: &props,
+                start: &q,
+                sweep_free: sweep.map_or(&[][..], |s| s.free.as_slice()),
+                motor_hz: options.build.motor_hz,
+                motor_damping_ratio: options.build.motor_damping_ratio,
+            };
+            reach::reach(&mut model, &cx, r)
+        }
+        (Some(_), None) => {
+            reach_skipped = Some("it runs in the settled model; the settle test was off".into());
+            Vec::new()
+        }
+        (None, _) => Vec::new(),
+    };
+    let t_reach = t0.elapsed() - t_build - t_settle;
     let mut mass_ratios = Vec::new();
     for j in model.joints.iter().flatten() {
         let (a, b) = (&model.bodies[j.parent_body], &model.bodies[j.child_body]);
@@ -156,6 +201,8 @@ pub fn simulate(
         floating: options.build.floating,
         all_pairs: options.build.all_pairs,
         settle,
+        reach,
+        reach_skipped,
         hold,
         importers: importers::notes(&masses, &kin.roots),
         mass_properties: masses,
@@ -166,6 +213,7 @@ pub fn simulate(
             build: ms(t_build),
             decompose: decompose_ms,
             settle: ms(t_settle),
+            reach: ms(t_reach),
             total: ms(t0.elapsed()),
         },
         rotational: model

@@ -42,7 +42,7 @@ pub static COMPUTED_INERTIA: Rule = Rule {
     summary: "A link has no usable <inertial>; articheck computed mass, centre of mass and inertia from its geometry at the density (`--density`, default 1000 kg/m³), exactly for closed meshes and primitives, from the convex hull for open shells (flagged approximate).",
     why: "Every PartNet-Mobility link lacks an <inertial>. Simulators fill the gap each their own way (pybullet: 1 kg and unit inertia; MuJoCo: from the mesh), so the same file moves differently in each.",
     example: "link_1: 3.214 kg computed (exact, closed mesh)",
-    fix: "Write the computed values into the URDF: `articheck calibrate --inertia model.urdf -o fixed.urdf` (not yet implemented; see the dynamics section of the report).",
+    fix: "Write explicit <inertial> elements (the computed values are in the dynamics section of the report; `calibrate --inertia` is not yet implemented).",
 };
 
 pub static IMPLAUSIBLE_MASS: Rule = Rule {
@@ -95,6 +95,26 @@ pub static INERTIA_RATIO: Rule = Rule {
     fix: "Recompute the inertia from the geometry; add thickness to sheet-like parts.",
 };
 
+pub static REACH_SHORT: Rule = Rule {
+    code: "D010",
+    name: "reach-short",
+    severity: Severity::Warning,
+    summary: "Driven by its position motor toward a limit (the others held), a joint stops short of it: stopped by a contact (the pair named), its effort limit, or its velocity limit. Reported when the sweep did not run (with the sweep, D011 says whether the stop is geometry's).",
+    why: "A controller or a benchmark that commands the joint to its limit in a simulator will not get there: a gripper that cannot close, a door that opens only half way. The cause decides the fix. Effort: gravity's static torque at the stopping pose takes the motor's whole effort (the motor is capped at `effort`, as simulators cap actuators). Velocity: the target, ramped at `velocity` as position controllers do, had not arrived when the leg's time (2 s, `--reach-seconds`) ran out.",
+    example: "`shoulder` stops at 0.52 rad of 1.57 (upper): effort limit 2.45 N·m",
+    fix: "Raise `effort` or `velocity` to the actuator's rating, or move the part in contact; `articheck check --simulate` also compares with the sweep.",
+};
+
+pub static REACH_SHORT_OF_FREE: Rule = Rule {
+    code: "D011",
+    name: "reach-short-of-free",
+    severity: Severity::Warning,
+    summary: "The kinematic sweep finds a direction free up to a value the dynamics cannot reach: driven by its motor, the joint stops short of the sweep's free bound (or its limit, when nearer).",
+    why: "The sweep moves one joint through geometry with nothing else moving; the simulator has gravity, capped actuators and convex colliders. A direction free in the sweep but unreachable in simulation is stopped by the effort or velocity limit, or by a contact only the simulator's colliders have (a hull or decomposition part larger than the mesh; see `dynamics.colliders`).",
+    example: "`joint_1` is free to 1.57 rad (upper) but stops at 0.90: contact `link_1`–`link_0`",
+    fix: "As the cause says: raise `effort`/`velocity`, or check the colliders' fit of the pair named (`--decompose-resolution`).",
+};
+
 pub static ALL: &[&Rule] = &[
     &SETTLE_EXPLODED,
     &SETTLE_DRIFT,
@@ -105,6 +125,8 @@ pub static ALL: &[&Rule] = &[
     &IMPORTER_NOTE,
     &MASS_RATIO,
     &INERTIA_RATIO,
+    &REACH_SHORT,
+    &REACH_SHORT_OF_FREE,
 ];
 
 fn unit(rotational: bool) -> &'static str {
@@ -177,6 +199,43 @@ pub fn diagnostics(asset: &Asset, d: &Dynamics) -> Vec<Diagnostic> {
                 None,
             );
         }
+    }
+    for r in &d.reach {
+        let Some(by) = r.stopped_by else { continue };
+        let rule = if r.short_of_free {
+            &REACH_SHORT_OF_FREE
+        } else if r.sweep_free.is_some() {
+            // Short of the limit but not of the free bound: the sweep's own C codes
+            // already say what the geometry stops.
+            continue;
+        } else {
+            &REACH_SHORT
+        };
+        let cause = match (by, &r.pair) {
+            (super::reach::StoppedBy::Contact, Some(p)) => {
+                format!("contact `{}`–`{}`", p[0], p[1])
+            }
+            (super::reach::StoppedBy::Contact, None) => "a contact".to_string(),
+            (super::reach::StoppedBy::Effort, _) => "its effort limit".to_string(),
+            (super::reach::StoppedBy::Velocity, _) => "its velocity limit".to_string(),
+            (super::reach::StoppedBy::Unknown, _) => {
+                "no contact, effort or velocity limit (slow or held by friction)".to_string()
+            }
+        };
+        let free = match r.sweep_free {
+            Some(f) if r.short_of_free => format!(" although the sweep finds it free to {f:.4}"),
+            _ => String::new(),
+        };
+        sink.emit(
+            rule,
+            Subject::Joint(r.joint.clone()),
+            joint_span(&r.joint),
+            format!(
+                "`{}` driven to its {} limit {:.4} stops at {:.4}{free}: stopped by {cause}",
+                r.joint, r.direction, r.target, r.reached
+            ),
+            None,
+        );
     }
     for h in &d.hold {
         if h.ok == Some(false) {
