@@ -422,6 +422,13 @@ pub struct CalibrateArgs {
     /// Turn continuous joints that collide into revolute joints limited at the contacts.
     #[arg(long)]
     pub limit_continuous: bool,
+    /// Also write computed `<inertial>` elements (from the collision geometry, at
+    /// `--density`) for links whose own is missing or unusable; nothing else changes.
+    #[arg(long)]
+    pub inertia: bool,
+    /// Density (kg/m³) for `--inertia`.
+    #[arg(long, default_value_t = crate::sim::inertial::DEFAULT_DENSITY)]
+    pub density: f64,
     #[arg(long = "package", value_parser = parse_package)]
     pub packages: Vec<(String, PathBuf)>,
 }
@@ -906,6 +913,13 @@ fn output_path(urdf: &Path, output: &Option<PathBuf>, in_place: bool) -> Result<
 
 fn calibrate(args: CalibrateArgs) -> i32 {
     use crate::sweep::calibrate;
+    if !(args.density.is_finite() && args.density > 0.0) {
+        eprintln!(
+            "articheck: --density must be a positive number, got {}",
+            args.density
+        );
+        return EXIT_USAGE;
+    }
     let out = match output_path(&args.urdf, &args.output, args.in_place) {
         Ok(o) => o,
         Err(code) => return code,
@@ -981,6 +995,34 @@ fn calibrate(args: CalibrateArgs) -> i32 {
     };
     for e in &continuous {
         println!("{}", crate::sweep::limit_continuous::describe(e));
+    }
+    let mut patched = patched;
+    if args.inertia {
+        // From the calibrated text, so that snapped origins are those measured.
+        let asset = crate::model::Asset::from_bytes(&args.urdf, patched.as_bytes(), &load);
+        match crate::sim::inertial::write_computed(&asset, &patched, args.density) {
+            Ok((text, written)) => {
+                for w in &written {
+                    println!(
+                        "link `{}`: {} computed <inertial> ({:.6} kg at {} kg/m³)",
+                        w.link,
+                        if w.replaced {
+                            "replaced by a"
+                        } else {
+                            "added a"
+                        },
+                        w.mass,
+                        args.density
+                    );
+                }
+                println!("{} inertial(s) written", written.len());
+                patched = text;
+            }
+            Err(e) => {
+                eprintln!("articheck: {}: {e}", args.urdf.display());
+                return EXIT_FAIL;
+            }
+        }
     }
     if let Err(e) = crate::fsutil::write_atomic(&out, patched.as_bytes()) {
         eprintln!("articheck: cannot write {}: {e}", out.display());

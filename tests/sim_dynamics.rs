@@ -562,3 +562,103 @@ fn reach_an_arm_too_weak_for_its_weight_stops_short_and_a_strong_one_gets_there(
     assert!(strong.time.is_some_and(|t| t < 2.0), "{strong:?}");
     assert!(diags.iter().all(|x| x.code != "D010"));
 }
+
+/// `calibrate --inertia`'s writer: a link without `<inertial>` gets one inserted, a
+/// link with an unusable one (zero mass) gets it replaced, a declared one and an empty
+/// link are left alone; the file loads, its inertials are the computed ones to the
+/// twelve printed decimals, and every byte outside the written elements is as it was
+/// (comments, `<gazebo>`, odd spacing included).
+#[test]
+fn calibrate_inertia_round_trips_and_changes_nothing_else() {
+    let text = r#"<?xml version="1.0"?>
+<!-- hand-written; keep me -->
+<robot name="cab">
+  <link name="base"/>
+  <link name="body">
+    <collision><origin xyz="0.1 0 0.2" rpy="0 0.3 0"/><geometry><box size="0.4 0.3 0.2"/></geometry></collision>
+  </link>
+  <link   name="lid" >
+      <inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>
+      <visual><geometry><cylinder radius="0.05" length="0.3"/></geometry></visual>
+  </link>
+  <link name="knob">
+    <inertial> <origin xyz="0 0 0.01"/><mass value="0.02"/><inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-6" iyz="0" izz="1e-6"/></inertial>
+    <collision><geometry><sphere radius="0.02"/></geometry></collision>
+  </link>
+  <joint name="fix" type="fixed"><parent link="base"/><child link="body"/></joint>
+  <joint name="hinge" type="revolute"><parent link="body"/><child link="lid"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="0" upper="1.5" effort="5" velocity="1"/></joint>
+  <joint name="turn" type="continuous"><parent link="lid"/><child link="knob"/><origin xyz="0 0 0.2"/></joint>
+  <gazebo reference="lid"><material>Gazebo/Grey</material></gazebo>
+</robot>
+"#;
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("cab.urdf");
+    std::fs::write(&path, text).unwrap();
+    let asset = Asset::load(&path, &LoadOptions::default()).unwrap();
+    let density = 700.0;
+    let computed = sim::inertial::link_masses(&asset, density);
+    let (out, edits) = sim::inertial::write_computed(&asset, text, density).unwrap();
+    let names: Vec<(&str, bool)> = edits
+        .iter()
+        .map(|e| (e.link.as_str(), e.replaced))
+        .collect();
+    assert_eq!(names, [("body", false), ("lid", true)]);
+
+    let written = tmp.path().join("cab_inertia.urdf");
+    std::fs::write(&written, &out).unwrap();
+    let again = Asset::load(&written, &LoadOptions::default()).unwrap();
+    let reread = sim::inertial::link_masses(&again, density);
+    for (a, b) in computed.iter().zip(&reread) {
+        let edited = edits.iter().any(|e| e.link == a.link);
+        if !edited {
+            assert_eq!(a.source, b.source, "{}", a.link);
+            continue;
+        }
+        assert_eq!(b.source, sim::inertial::Source::Declared, "{}", a.link);
+        let close = |x: f64, y: f64| (x - y).abs() <= 1e-12 + 1e-9 * y.abs();
+        assert!(
+            close(b.mass, a.mass),
+            "{}: {} vs {}",
+            a.link,
+            b.mass,
+            a.mass
+        );
+        for k in 0..3 {
+            assert!(
+                close(b.com[k], a.com[k]),
+                "{}: {:?} vs {:?}",
+                a.link,
+                b.com,
+                a.com
+            );
+            for l in 0..3 {
+                assert!(
+                    close(b.inertia[k][l], a.inertia[k][l]),
+                    "{}: {:?} vs {:?}",
+                    a.link,
+                    b.inertia,
+                    a.inertia
+                );
+            }
+        }
+    }
+    // Every other byte: drop each written element (with the whitespace the writer put
+    // after an inserted one) and the replaced zero-mass element (with its own trailing
+    // whitespace, which the new element inherits): the rest must be identical.
+    fn strip(mut s: String, element_start: &str) -> String {
+        while let Some(i) = s.find(element_start) {
+            let end = i + s[i..].find("</inertial>").unwrap() + "</inertial>".len();
+            let ws = s[end..].len() - s[end..].trim_start().len();
+            s.replace_range(i..end + ws, "");
+        }
+        s
+    }
+    let generated = r#"<inertial><origin xyz=""#;
+    let old = r#"<inertial><mass value="0"/>"#;
+    assert_eq!(out.matches(generated).count(), 2);
+    assert_eq!(strip(out.clone(), generated), strip(text.to_string(), old));
+    assert!(
+        out.contains("<!-- hand-written; keep me -->") && out.contains("<link   name=\"lid\" >")
+    );
+}

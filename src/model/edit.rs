@@ -68,6 +68,11 @@ impl Splices {
         Ok(())
     }
 
+    /// Replaces the whole of `node` (start tag to end tag) with `element`.
+    pub fn replace_node(&mut self, node: roxmltree::Node, element: &str) {
+        self.edits.push((node.range(), element.to_string()));
+    }
+
     pub fn is_empty(&self) -> bool {
         self.edits.is_empty()
     }

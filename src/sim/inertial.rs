@@ -274,3 +274,66 @@ pub fn com_outside_geometry(m: &LinkMass) -> Option<f64> {
     let outside = (lo - c).max(c - hi).max(DVec3::ZERO).length();
     (outside > 0.01 * (hi - lo).length()).then_some(outside)
 }
+
+/// An `<inertial>` written by [`write_computed`].
+#[derive(Clone, Debug)]
+pub struct InertialEdit {
+    pub link: String,
+    /// An unusable `<inertial>` was replaced (else one was inserted).
+    pub replaced: bool,
+    pub mass: f64,
+}
+
+/// `text` (the URDF `asset` was loaded from) with a computed `<inertial>` for every
+/// link whose own is missing or unusable and that has geometry to compute one from,
+/// at `density`. A missing one is inserted as the link's first child; an unusable one
+/// (zero or non-finite mass, a tensor that is not positive definite) is replaced.
+/// Every other byte is kept. The tensor is about the centre of mass in link-frame
+/// axes, so the origin's `rpy` is 0; values carry twelve decimals.
+pub fn write_computed(
+    asset: &Asset,
+    text: &str,
+    density: f64,
+) -> Result<(String, Vec<InertialEdit>), crate::model::edit::PatchError> {
+    use crate::model::edit::{self, Splices, format_precise};
+    let doc = edit::parse(text)?;
+    let mut splices = Splices::default();
+    let mut edits = Vec::new();
+    for m in link_masses(asset, density) {
+        if m.source != Source::Computed || !(m.mass.is_finite() && m.mass > 0.0) {
+            continue;
+        }
+        let Some(node) = edit::find_link(&doc, &m.link) else {
+            continue;
+        };
+        let c = m.props.com;
+        let i = m.props.inertia;
+        let element = format!(
+            "<inertial><origin xyz=\"{}\" rpy=\"0 0 0\"/><mass value=\"{}\"/><inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/></inertial>",
+            edit::format_vec3(c),
+            format_precise(m.mass),
+            format_precise(i.x_axis.x),
+            format_precise(i.y_axis.x),
+            format_precise(i.z_axis.x),
+            format_precise(i.y_axis.y),
+            format_precise(i.z_axis.y),
+            format_precise(i.z_axis.z),
+        );
+        let replaced = match edit::child(node, "inertial") {
+            Some(old) => {
+                splices.replace_node(old, &element);
+                true
+            }
+            None => {
+                splices.insert_first_child(text, node, &element)?;
+                false
+            }
+        };
+        edits.push(InertialEdit {
+            link: m.link.clone(),
+            replaced,
+            mass: m.mass,
+        });
+    }
+    Ok((splices.apply(text), edits))
+}
