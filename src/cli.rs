@@ -200,6 +200,22 @@ pub struct SimArgs {
     /// Simulation steps per second.
     #[arg(long, default_value_t = crate::sim::settle::SettleOptions::default().rate)]
     pub rate: f64,
+    /// One convex hull per collision element, no convex decomposition (faster; what a
+    /// simulator given the hulls sees).
+    #[arg(long)]
+    pub convex_hulls: bool,
+    /// VHACD voxel resolution for the convex decomposition (8–256).
+    #[arg(long, default_value_t = crate::sim::collider::DecomposeOptions::default().resolution)]
+    pub decompose_resolution: u32,
+    /// At most this many convex parts per decomposed collision element (1–1024).
+    #[arg(long, default_value_t = crate::sim::collider::DecomposeOptions::default().max_parts)]
+    pub max_parts: u32,
+    /// Skip the reach test (each joint driven to each limit and back).
+    #[arg(long)]
+    pub no_reach: bool,
+    /// Seconds allowed for each leg of the reach test.
+    #[arg(long, default_value_t = crate::sim::reach::ReachOptions::default().seconds)]
+    pub reach_seconds: f64,
 }
 
 #[derive(clap::Args, Debug)]
@@ -251,6 +267,21 @@ impl SimArgs {
         if self.rate != d.settle.rate {
             out.push("--rate");
         }
+        if self.convex_hulls {
+            out.push("--convex-hulls");
+        }
+        if self.decompose_resolution != d.build.decompose.resolution {
+            out.push("--decompose-resolution");
+        }
+        if self.max_parts != d.build.decompose.max_parts {
+            out.push("--max-parts");
+        }
+        if self.no_reach {
+            out.push("--no-reach");
+        }
+        if self.reach_seconds != crate::sim::reach::ReachOptions::default().seconds {
+            out.push("--reach-seconds");
+        }
         out
     }
 
@@ -265,11 +296,30 @@ impl SimArgs {
         positive("--density", self.density)?;
         positive("--settle-seconds", self.settle_seconds)?;
         positive("--rate", self.rate)?;
+        positive("--reach-seconds", self.reach_seconds)?;
+        if !(8..=256).contains(&self.decompose_resolution) {
+            return Err(format!(
+                "--decompose-resolution must be between 8 and 256, got {}",
+                self.decompose_resolution
+            ));
+        }
+        if !(1..=1024).contains(&self.max_parts) {
+            return Err(format!(
+                "--max-parts must be between 1 and 1024, got {}",
+                self.max_parts
+            ));
+        }
         Ok(crate::sim::SimOptions {
             density: self.density,
             build: crate::sim::build::BuildOptions {
                 floating: self.floating,
                 all_pairs: self.all_pairs,
+                decompose: crate::sim::collider::DecomposeOptions {
+                    enabled: !self.convex_hulls,
+                    resolution: self.decompose_resolution,
+                    max_parts: self.max_parts,
+                    ..Default::default()
+                },
                 ..Default::default()
             },
             settle: crate::sim::settle::SettleOptions {
@@ -278,6 +328,9 @@ impl SimArgs {
             },
             pose,
             run_settle: true,
+            reach: (!self.no_reach).then_some(crate::sim::reach::ReachOptions {
+                seconds: self.reach_seconds,
+            }),
         })
     }
 }
@@ -369,6 +422,13 @@ pub struct CalibrateArgs {
     /// Turn continuous joints that collide into revolute joints limited at the contacts.
     #[arg(long)]
     pub limit_continuous: bool,
+    /// Also write computed `<inertial>` elements (from the collision geometry, at
+    /// `--density`) for links whose own is missing or unusable; nothing else changes.
+    #[arg(long)]
+    pub inertia: bool,
+    /// Density (kg/m³) for `--inertia`.
+    #[arg(long, default_value_t = crate::sim::inertial::DEFAULT_DENSITY)]
+    pub density: f64,
     #[arg(long = "package", value_parser = parse_package)]
     pub packages: Vec<(String, PathBuf)>,
 }
@@ -853,6 +913,13 @@ fn output_path(urdf: &Path, output: &Option<PathBuf>, in_place: bool) -> Result<
 
 fn calibrate(args: CalibrateArgs) -> i32 {
     use crate::sweep::calibrate;
+    if !(args.density.is_finite() && args.density > 0.0) {
+        eprintln!(
+            "articheck: --density must be a positive number, got {}",
+            args.density
+        );
+        return EXIT_USAGE;
+    }
     let out = match output_path(&args.urdf, &args.output, args.in_place) {
         Ok(o) => o,
         Err(code) => return code,
@@ -928,6 +995,34 @@ fn calibrate(args: CalibrateArgs) -> i32 {
     };
     for e in &continuous {
         println!("{}", crate::sweep::limit_continuous::describe(e));
+    }
+    let mut patched = patched;
+    if args.inertia {
+        // From the calibrated text, so that snapped origins are those measured.
+        let asset = crate::model::Asset::from_bytes(&args.urdf, patched.as_bytes(), &load);
+        match crate::sim::inertial::write_computed(&asset, &patched, args.density) {
+            Ok((text, written)) => {
+                for w in &written {
+                    println!(
+                        "link `{}`: {} computed <inertial> ({:.6} kg at {} kg/m³)",
+                        w.link,
+                        if w.replaced {
+                            "replaced by a"
+                        } else {
+                            "added a"
+                        },
+                        w.mass,
+                        args.density
+                    );
+                }
+                println!("{} inertial(s) written", written.len());
+                patched = text;
+            }
+            Err(e) => {
+                eprintln!("articheck: {}: {e}", args.urdf.display());
+                return EXIT_FAIL;
+            }
+        }
     }
     if let Err(e) = crate::fsutil::write_atomic(&out, patched.as_bytes()) {
         eprintln!("articheck: cannot write {}: {e}", out.display());

@@ -316,3 +316,349 @@ fn check_refuses_dynamics_flags_without_simulate() {
     // A flag at its default changes nothing, so it is no error.
     assert_eq!(check(&["--rate", "240"]).status.code(), Some(0));
 }
+
+/// A block resting in the hollow of a U-shaped part, 2 cm clear of it on every side:
+/// the U's single convex hull fills the hollow and swallows the block, so a
+/// hull-only build (what a simulator given hulls sees) overlaps at rest; the convex
+/// decomposition splits the U into its base and two walls and leaves the block clear.
+/// The block hangs from the root through a massless carriage (two prismatic joints),
+/// so the pair is not a parent–child pair that simulators leave out.
+fn u_with_a_block(dir: &Path) -> Asset {
+    use articheck::scenario::builder::{AssetSpec, Cuboid, JointSpec};
+    use glam::DVec3;
+    let b = |lo: [f64; 3], hi: [f64; 3]| Cuboid::new(DVec3::from(lo), DVec3::from(hi));
+    let mut spec = AssetSpec {
+        name: "u_block".into(),
+        ..Default::default()
+    };
+    spec.link(
+        "cup",
+        vec![
+            // 1 mm wider than the walls, so no corner of the base is a wall's too:
+            // the three boxes then form a closed surface with an exact volume.
+            b([-0.001, 0.0, 0.0], [0.301, 0.1, 0.05]),
+            b([0.0, 0.0, 0.05], [0.05, 0.1, 0.3]),
+            b([0.25, 0.0, 0.05], [0.3, 0.1, 0.3]),
+        ],
+    );
+    spec.link("carriage", vec![]);
+    spec.link("block", vec![b([0.07, 0.02, 0.07], [0.23, 0.08, 0.25])]);
+    spec.joint(
+        JointSpec::new("slide_x", "prismatic", "cup", "carriage")
+            .axis(DVec3::X)
+            .limits(-0.5, 0.5),
+    );
+    spec.joint(
+        JointSpec::new("slide_z", "prismatic", "carriage", "block")
+            .axis(DVec3::Z)
+            .limits(-0.5, 0.5),
+    );
+    let urdf = spec
+        .write(&dir.join("u_block"), &serde_json::json!({}))
+        .unwrap();
+    Asset::load(&urdf, &LoadOptions::default()).unwrap()
+}
+
+#[test]
+fn a_concave_part_overlaps_its_neighbour_as_a_hull_and_not_as_a_decomposition() {
+    let tmp = tempfile::tempdir().unwrap();
+    let asset = u_with_a_block(tmp.path());
+    let run = |decompose: bool| {
+        let mut options = sim::SimOptions {
+            settle: sim::settle::SettleOptions {
+                duration: 0.5,
+                rate: 240.0,
+            },
+            ..Default::default()
+        };
+        options.build.decompose.enabled = decompose;
+        sim::simulate(&asset, &options, None).unwrap()
+    };
+    let hull = run(false);
+    let cup = hull.colliders.iter().find(|c| c.link == "cup").unwrap();
+    assert_eq!((cup.method, cup.colliders), ("convex-hull", 1));
+    // Solid 0.3·0.1·0.05 + 2·0.05·0.1·0.25 = 0.004 m³ in a 0.3·0.1·0.3 = 0.009 m³ hull.
+    assert!(
+        (cup.volume_ratio.unwrap() - 4.0 / 9.0).abs() < 2e-3,
+        "{cup:?}"
+    );
+    // The hull's face across the top of the hollow is 0.1 m from the nearest wall's
+    // and 0.25 m above the base: its centre lies 0.1 m from any matter.
+    assert!((cup.excess.unwrap() - 0.1).abs() < 0.01, "{cup:?}");
+    let s = hull.settle.as_ref().unwrap();
+    // Overlapped 8 cm deep, the block is not thrown here (its motors hold it and
+    // rapier resolves the hidden overlap gently): the finding is the overlap itself,
+    // which a simulator's contact would act on as soon as the block moved.
+    let pair = s.pairs.first().expect("the hull swallows the block");
+    eprintln!(
+        "hull: exploded {} peak {:.3} m/s, energy growth {:.4} J; pair {:?} {:.4} m",
+        s.exploded, s.peak_speed.linear, s.energy_growth, pair.links, pair.depth
+    );
+    assert_eq!(pair.links, ["cup".to_string(), "block".to_string()]);
+    assert!(pair.depth > 0.05, "{pair:?}");
+
+    let parts = run(true);
+    let cup = parts.colliders.iter().find(|c| c.link == "cup").unwrap();
+    assert_eq!(cup.method, "convex-decomposition", "{cup:?}");
+    assert!(cup.colliders >= 3, "{cup:?}");
+    // Parts are hulls of the surface clipped to their voxels (0.3 / 64 ≈ 4.7 mm), so
+    // each may reach a voxel or two into its neighbour's space: measured 0.94 and
+    // 7.4 mm, well inside the 2 cm gap.
+    assert!(cup.volume_ratio.unwrap() > 0.9, "{cup:?}");
+    assert!(cup.hausdorff.unwrap() < 0.012, "{cup:?}");
+    let block = parts.colliders.iter().find(|c| c.link == "block").unwrap();
+    assert_eq!(block.method, "convex-hull");
+    let s = parts.settle.as_ref().unwrap();
+    assert!(
+        s.pairs.is_empty() && !s.exploded,
+        "{:?}",
+        (&s.pairs, &s.peak_speed)
+    );
+    // The only motion is the motor's own sag, g/ω² = 2.5 mm at 10 Hz, reached at
+    // about (g/ω)/e ≈ 0.06 m/s.
+    assert!(s.peak_speed.linear < 0.1, "{:?}", s.peak_speed);
+}
+
+/// Two arms on vertical hinges (gravity does not load them), the second a mimic of
+/// the first with multiplier −0.5 and offset 0.1 rad, as a gripper's fingers are.
+/// Only the leader's motor is driven; the follower has none and moves through the
+/// rapier DoF coupling alone.
+#[test]
+fn a_mimic_follower_tracks_multiplier_times_the_leader_plus_offset() {
+    use articheck::scenario::builder::{AssetSpec, Cuboid, JointSpec};
+    use glam::DVec3;
+    let tmp = tempfile::tempdir().unwrap();
+    let b = |lo: [f64; 3], hi: [f64; 3]| Cuboid::new(DVec3::from(lo), DVec3::from(hi));
+    let mut spec = AssetSpec {
+        name: "mimic".into(),
+        ..Default::default()
+    };
+    spec.link("base", vec![b([-0.05, -0.05, -0.1], [0.05, 1.05, -0.05])]);
+    spec.link(
+        "leader_arm",
+        vec![b([0.05, -0.02, -0.02], [0.3, 0.02, 0.02])],
+    );
+    spec.link(
+        "follower_arm",
+        vec![b([0.05, -0.02, -0.02], [0.3, 0.02, 0.02])],
+    );
+    spec.joint(
+        JointSpec::new("lead", "revolute", "base", "leader_arm")
+            .axis(DVec3::Z)
+            .limits(-2.0, 2.0),
+    );
+    spec.joint(
+        JointSpec::new("follow", "revolute", "base", "follower_arm")
+            .at(DVec3::new(0.0, 1.0, 0.0))
+            .axis(DVec3::Z)
+            .limits(-2.0, 2.0)
+            .mimic("lead", -0.5, 0.1),
+    );
+    let urdf = spec
+        .write(&tmp.path().join("mimic"), &serde_json::json!({}))
+        .unwrap();
+    let asset = Asset::load(&urdf, &LoadOptions::default()).unwrap();
+    let kin = asset.kinematics.as_ref().unwrap();
+    let (lead, follow) = (kin.joint_index["lead"], kin.joint_index["follow"]);
+    let (mut model, _) = sim::build_at(&asset, 1000.0, &[], &BuildOptions::default()).unwrap();
+    assert!(model.joints[follow].as_ref().unwrap().follower);
+    let q0 = model.joint_values();
+    assert!(
+        q0[lead].abs() < 1e-6 && (q0[follow] - 0.1).abs() < 1e-6,
+        "{q0:?}"
+    );
+    for target in [0.8, -1.2] {
+        model.set_motor(lead, Some(target), 10.0, 1.0);
+        for _ in 0..480 {
+            model.world.step();
+        }
+        let q = model.joint_values();
+        let want = -0.5 * q[lead] + 0.1;
+        eprintln!(
+            "leader {:.5} (target {target}), follower {:.5}, −0.5·q + 0.1 = {want:.5}",
+            q[lead], q[follow]
+        );
+        assert!((q[lead] - target).abs() < 1e-3, "{q:?}");
+        assert!((q[follow] - want).abs() < 1e-3, "{q:?} vs {want}");
+    }
+}
+
+/// A 1 kg point-like bob 0.5 m below a horizontal hinge: lifting it to horizontal
+/// (the upper limit, π/2) takes m·g·l = 4.905 N·m at the end. With effort E = m g l / 2
+/// the motor, saturated from the start and undamped while saturated, swings the bob
+/// up to where its work equals the potential gained, E·q = m g l (1 − cos q), at
+/// q* = 1.1092 rad, and back: the reach test says the effort limit stopped it short.
+/// With effort 2 m g l it gets there.
+fn pendulum_arm(dir: &Path, effort: f64) -> Asset {
+    let urdf = format!(
+        r#"<robot name="arm"><link name="base"/>
+        <link name="arm">
+          <inertial><origin xyz="0 0 -0.5"/><mass value="1"/>
+            <inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>
+          <collision><origin xyz="0 0 -0.5"/><geometry><box size="0.05 0.05 0.05"/></geometry></collision>
+        </link>
+        <joint name="shoulder" type="revolute"><parent link="base"/><child link="arm"/>
+          <axis xyz="0 1 0"/><limit lower="-0.1" upper="1.5707963267948966" effort="{effort}" velocity="20"/></joint>
+        </robot>"#
+    );
+    let path = dir.join(format!("arm_{effort}.urdf"));
+    std::fs::write(&path, urdf).unwrap();
+    Asset::load(&path, &LoadOptions::default()).unwrap()
+}
+
+#[test]
+fn reach_an_arm_too_weak_for_its_weight_stops_short_and_a_strong_one_gets_there() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mgl = 9.81 * 0.5;
+    let options = sim::SimOptions {
+        settle: sim::settle::SettleOptions {
+            duration: 0.25,
+            rate: 240.0,
+        },
+        reach: Some(Default::default()),
+        ..Default::default()
+    };
+    let upper = |effort: f64| {
+        let asset = pendulum_arm(tmp.path(), effort);
+        let d = sim::simulate(&asset, &options, None).unwrap();
+        assert!(d.reach_skipped.is_none(), "{:?}", d.reach_skipped);
+        assert_eq!(d.reach.len(), 2, "{:?}", d.reach);
+        let diags = sim::rules::diagnostics(&asset, &d);
+        let r = d
+            .reach
+            .iter()
+            .find(|r| r.direction == "upper")
+            .unwrap()
+            .clone();
+        eprintln!("effort {effort}: {r:?}");
+        (r, diags)
+    };
+    let (weak, diags) = upper(0.5 * mgl);
+    assert_eq!(
+        weak.stopped_by,
+        Some(sim::reach::StoppedBy::Effort),
+        "{weak:?}"
+    );
+    // Newton on 0.5 q − 1 + cos q = 0.
+    let mut stall = 1.1f64;
+    for _ in 0..20 {
+        stall -= (0.5 * stall - 1.0 + stall.cos()) / (0.5 - stall.sin());
+    }
+    assert!(
+        (weak.reached - stall).abs() < 5e-3,
+        "{} vs {stall}",
+        weak.reached
+    );
+    assert!(weak.time.is_none() && weak.back.abs() < 0.02, "{weak:?}");
+    let d010 = diags.iter().find(|x| x.code == "D010").expect("D010");
+    assert!(d010.message.contains("effort limit"), "{}", d010.message);
+
+    let (strong, diags) = upper(2.0 * mgl);
+    assert_eq!(strong.stopped_by, None, "{strong:?}");
+    assert!(
+        (strong.reached - std::f64::consts::FRAC_PI_2).abs() <= strong.tolerance,
+        "{strong:?}"
+    );
+    assert!(strong.time.is_some_and(|t| t < 2.0), "{strong:?}");
+    assert!(diags.iter().all(|x| x.code != "D010"));
+}
+
+/// `calibrate --inertia`'s writer: a link without `<inertial>` gets one inserted, a
+/// link with an unusable one (zero mass) gets it replaced, a declared one and an empty
+/// link are left alone; the file loads, its inertials are the computed ones to the
+/// twelve printed decimals, and every byte outside the written elements is as it was
+/// (comments, `<gazebo>`, odd spacing included).
+#[test]
+fn calibrate_inertia_round_trips_and_changes_nothing_else() {
+    let text = r#"<?xml version="1.0"?>
+<!-- hand-written; keep me -->
+<robot name="cab">
+  <link name="base"/>
+  <link name="body">
+    <collision><origin xyz="0.1 0 0.2" rpy="0 0.3 0"/><geometry><box size="0.4 0.3 0.2"/></geometry></collision>
+  </link>
+  <link   name="lid" >
+      <inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>
+      <visual><geometry><cylinder radius="0.05" length="0.3"/></geometry></visual>
+  </link>
+  <link name="knob">
+    <inertial> <origin xyz="0 0 0.01"/><mass value="0.02"/><inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-6" iyz="0" izz="1e-6"/></inertial>
+    <collision><geometry><sphere radius="0.02"/></geometry></collision>
+  </link>
+  <joint name="fix" type="fixed"><parent link="base"/><child link="body"/></joint>
+  <joint name="hinge" type="revolute"><parent link="body"/><child link="lid"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="0" upper="1.5" effort="5" velocity="1"/></joint>
+  <joint name="turn" type="continuous"><parent link="lid"/><child link="knob"/><origin xyz="0 0 0.2"/></joint>
+  <gazebo reference="lid"><material>Gazebo/Grey</material></gazebo>
+</robot>
+"#;
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("cab.urdf");
+    std::fs::write(&path, text).unwrap();
+    let asset = Asset::load(&path, &LoadOptions::default()).unwrap();
+    let density = 700.0;
+    let computed = sim::inertial::link_masses(&asset, density);
+    let (out, edits) = sim::inertial::write_computed(&asset, text, density).unwrap();
+    let names: Vec<(&str, bool)> = edits
+        .iter()
+        .map(|e| (e.link.as_str(), e.replaced))
+        .collect();
+    assert_eq!(names, [("body", false), ("lid", true)]);
+
+    let written = tmp.path().join("cab_inertia.urdf");
+    std::fs::write(&written, &out).unwrap();
+    let again = Asset::load(&written, &LoadOptions::default()).unwrap();
+    let reread = sim::inertial::link_masses(&again, density);
+    for (a, b) in computed.iter().zip(&reread) {
+        let edited = edits.iter().any(|e| e.link == a.link);
+        if !edited {
+            assert_eq!(a.source, b.source, "{}", a.link);
+            continue;
+        }
+        assert_eq!(b.source, sim::inertial::Source::Declared, "{}", a.link);
+        let close = |x: f64, y: f64| (x - y).abs() <= 1e-12 + 1e-9 * y.abs();
+        assert!(
+            close(b.mass, a.mass),
+            "{}: {} vs {}",
+            a.link,
+            b.mass,
+            a.mass
+        );
+        for k in 0..3 {
+            assert!(
+                close(b.com[k], a.com[k]),
+                "{}: {:?} vs {:?}",
+                a.link,
+                b.com,
+                a.com
+            );
+            for l in 0..3 {
+                assert!(
+                    close(b.inertia[k][l], a.inertia[k][l]),
+                    "{}: {:?} vs {:?}",
+                    a.link,
+                    b.inertia,
+                    a.inertia
+                );
+            }
+        }
+    }
+    // Every other byte: drop each written element (with the whitespace the writer put
+    // after an inserted one) and the replaced zero-mass element (with its own trailing
+    // whitespace, which the new element inherits): the rest must be identical.
+    fn strip(mut s: String, element_start: &str) -> String {
+        while let Some(i) = s.find(element_start) {
+            let end = i + s[i..].find("</inertial>").unwrap() + "</inertial>".len();
+            let ws = s[end..].len() - s[end..].trim_start().len();
+            s.replace_range(i..end + ws, "");
+        }
+        s
+    }
+    let generated = r#"<inertial><origin xyz=""#;
+    let old = r#"<inertial><mass value="0"/>"#;
+    assert_eq!(out.matches(generated).count(), 2);
+    assert_eq!(strip(out.clone(), generated), strip(text.to_string(), old));
+    assert!(
+        out.contains("<!-- hand-written; keep me -->") && out.contains("<link   name=\"lid\" >")
+    );
+}
