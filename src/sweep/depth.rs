@@ -60,8 +60,12 @@ pub struct Sheet {
     fold_corner: Vec<[bool; 3]>,
     /// Per face: which side is the part's material ([`material`]).
     material: Vec<i8>,
-    /// The whole part the faces belong to, for [`Sheet::encloses`].
+    /// The whole part the faces belong to, for [`Sheet::encloses`] and the
+    /// distance to its surface.
     part: Option<TriMesh>,
+    /// The surface of the part's solids, wound outwards, with the
+    /// pseudo-normals that tell inside from outside.
+    solids: Option<TriMesh>,
 }
 
 impl Sheet {
@@ -71,6 +75,7 @@ impl Sheet {
         Sheet {
             material: material::sides(mesh, part),
             part: Some(part.clone()),
+            solids: solid_mesh(&material::closed_faces(part)),
             ..Sheet::new(mesh)
         }
     }
@@ -149,6 +154,7 @@ impl Sheet {
         Sheet {
             material: vec![material::SHEET; tris.len()],
             part: None,
+            solids: None,
             tris,
             normals,
             fold,
@@ -186,6 +192,22 @@ impl Sheet {
             }
         }
         true
+    }
+
+    /// The depth of a point gone `past` deep behind one of the solids' faces:
+    /// its distance to the part's surface while inside a solid, `past` once
+    /// out of it again.
+    fn solid_depth(&self, p: DVec3, past: f64) -> f64 {
+        use rapier3d::parry::query::PointQuery;
+        let Some(solids) = &self.solids else {
+            return past;
+        };
+        let foot = solids.project_local_point(p.as_vec3(), false);
+        if foot.is_inside {
+            past.min(foot.point.as_dvec3().distance(p))
+        } else {
+            past
+        }
     }
 
     /// Whether the projection of `p` onto face `f`'s plane lies in the face, at
@@ -454,6 +476,7 @@ impl Watch {
         let r = reach as f32;
         let query = Aabb::new(p.as_vec3() - Vec3::splat(r), p.as_vec3() + Vec3::splat(r));
         let mut depth: f64 = 0.0;
+        let mut past_solid: f64 = 0.0;
         for f in mesh.bvh().intersect_aabb(&query) {
             let f = f as usize;
             let (n, a) = (sheet.normals[f], sheet.tris[f][0]);
@@ -506,14 +529,40 @@ impl Watch {
                 if *self.embedded[i].get_or_init(|| sheet.encloses(p0)) {
                     return 0.0;
                 }
-                // As far as it went past the face: through a thin closed wall
-                // as much as through a sheet (its distance to the surface
-                // would make a door swung through a wall a graze).
-                depth = d.abs();
+                // Past a sheet, as far as it went behind it; past a solid's face,
+                // see `solid_depth`.
+                if m == material::SHEET {
+                    depth = depth.max(d.abs());
+                } else {
+                    past_solid = past_solid.max(d.abs());
+                }
             }
+        }
+        // Inside a solid, no deeper than its distance to the solid's surface (a
+        // drawer's side sliding along a flush neighbour it overlaps by a hair is
+        // that hair deep, however far it slides); but a point behind a solid's
+        // face and no longer inside it went through the solid and out, and is as
+        // deep as it went past the face.
+        if past_solid > depth {
+            depth = depth.max(sheet.solid_depth(p, past_solid));
         }
         depth
     }
+}
+
+/// The closed, outward-wound `faces` as a mesh that tells inside from
+/// outside; `None` when there are none.
+fn solid_mesh(faces: &[[DVec3; 3]]) -> Option<TriMesh> {
+    use rapier3d::parry::shape::TriMeshFlags;
+    if faces.is_empty() {
+        return None;
+    }
+    let vertices: Vec<Vec3> = faces.iter().flatten().map(|p| p.as_vec3()).collect();
+    let indices: Vec<[u32; 3]> = (0..faces.len() as u32)
+        .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+        .collect();
+    let flags = TriMeshFlags::ORIENTED | TriMeshFlags::MERGE_DUPLICATE_VERTICES;
+    TriMesh::with_flags(vertices, indices, flags).ok()
 }
 
 /// Whether `p` lies within `tol` of `mesh`'s surface.
@@ -529,7 +578,7 @@ fn on_surface(mesh: &TriMesh, p: DVec3, tol: f64) -> bool {
 pub struct SheetPair {
     pub a: usize,
     pub b: usize,
-    /// Every joint's value when the sides were taken (mimics resolved).
+    /// The joint values when the sides were taken (independent joints).
     pub rest_values: Vec<f64>,
     /// `[a's points in b, b's points in a]`.
     watches: [Watch; 2],
@@ -687,15 +736,20 @@ mod tests {
         TriMesh::new(v, vec![[0, 1, 2], [0, 2, 3]]).unwrap()
     }
 
-    #[test]
-    fn a_point_pushed_through_a_sheet_is_as_deep_as_it_went() {
-        // A 1 × 1 sheet in z = 0; a point 0.1 above it pushed down to z = -0.3.
-        let sheet_mesh = quad([
+    /// The 1 × 1 sheet in z = 0, x and y from 0 to 1.
+    fn unit_sheet() -> TriMesh {
+        quad([
             [0.0, 0.0, 0.0],
             [1.0, 0.0, 0.0],
             [1.0, 1.0, 0.0],
             [0.0, 1.0, 0.0],
-        ]);
+        ])
+    }
+
+    #[test]
+    fn a_point_pushed_through_a_sheet_is_as_deep_as_it_went() {
+        // A 1 × 1 sheet in z = 0; a point 0.1 above it pushed down to z = -0.3.
+        let sheet_mesh = unit_sheet();
         let sheet = Sheet::new(&sheet_mesh);
         let w = Watch::new(
             vec![DVec3::new(0.5, 0.5, 0.1)],
@@ -776,12 +830,7 @@ mod tests {
         // A 1 × 1 sheet in z = 0 (x, y in [0, 1]); a hinge along y through
         // x = 0.9, z = 0, near its rim x = 1 (a laptop screen folding round
         // the edge of its base).
-        let sheet_mesh = quad([
-            [0.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0],
-            [1.0, 1.0, 0.0],
-            [0.0, 1.0, 0.0],
-        ]);
+        let sheet_mesh = unit_sheet();
         let sheet = Sheet::new(&sheet_mesh);
         let (hinge, p0) = (DVec3::new(0.9, 0.0, 0.0), DVec3::new(0.5, 0.5, 0.1));
         let w = Watch::new(
@@ -819,12 +868,7 @@ mod tests {
         // A frame panel in z = 0; a door slab resting on it from above, whose
         // centroid sits below the panel (an inner plug reaching into the
         // cavity): the bulk would put the door under the panel.
-        let panel = quad([
-            [0.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0],
-            [1.0, 1.0, 0.0],
-            [0.0, 1.0, 0.0],
-        ]);
+        let panel = unit_sheet();
         let sheet = Sheet::new(&panel);
         let door = material::fixtures::cuboid(
             Vec3::new(0.2, 0.2, 0.0),
@@ -899,5 +943,33 @@ mod tests {
         // it: as deep as it went past the pane.
         let through_pane = depth(DVec3::new(0.9, 0.5, 0.09));
         assert!((through_pane - 0.19).abs() < 1e-6, "{through_pane}");
+    }
+
+    #[test]
+    fn through_a_thin_solid_wall_is_as_deep_as_it_went_and_along_inside_one_as_deep_as_it_is() {
+        // A closed wall 0.02 thick (z from 0 to 0.02).
+        let wall = material::fixtures::cuboid(Vec3::ZERO, Vec3::new(1.0, 1.0, 0.02), true, false);
+        let sheet = Sheet::of_part(&wall, &wall);
+        let bulk = [DVec3::new(0.5, 0.5, 0.5), DVec3::new(0.5, 0.5, 0.01)];
+        let depth = |p0: DVec3, by: DVec3| {
+            Watch::new(vec![p0], &DAffine3::IDENTITY, bulk)
+                .deepest(
+                    &wall,
+                    &sheet,
+                    &DAffine3::from_translation(by),
+                    Path::Line,
+                    1e-3,
+                    1.0,
+                )
+                .map_or(0.0, |d| d.excess)
+        };
+        // In from above and out below, to 0.3 under the wall: 0.32 past the
+        // face it went in through.
+        let through = depth(DVec3::new(0.5, 0.5, 0.1), DVec3::new(0.0, 0.0, -0.4));
+        assert!((through - 0.32).abs() < 1e-6, "{through}");
+        // In through the top near the wall's edge and on towards it: 15 mm
+        // below the top face, but 5 mm from the side and the bottom.
+        let along = depth(DVec3::new(0.95, 0.5, 0.025), DVec3::new(0.045, 0.0, -0.02));
+        assert!((along - 0.005).abs() < 1e-6, "{along}");
     }
 }

@@ -60,8 +60,22 @@ fn key(p: Vec3) -> Key {
     (p.x.to_bits(), p.y.to_bits(), p.z.to_bits())
 }
 
+/// The faces of `part`'s closed patches, once each and wound outwards: the
+/// surface of its solids.
+pub fn closed_faces(part: &TriMesh) -> Vec<[DVec3; 3]> {
+    let solids = Solids::new(part);
+    solids
+        .wound
+        .iter()
+        .zip(&solids.solid)
+        .filter(|(_, s)| **s)
+        .map(|(c, _)| c.map(|v| solids.points[v as usize]))
+        .collect()
+}
+
 /// A part's faces, welded, deduplicated and wound outwards where they close.
 struct Solids {
+    points: Vec<DVec3>,
     ids: FxHashMap<Key, u32>,
     /// Sorted corner ids to the unique face.
     face: FxHashMap<[u32; 3], usize>,
@@ -169,6 +183,7 @@ impl Solids {
             }
         }
         Solids {
+            points,
             ids,
             face,
             wound,
@@ -252,6 +267,21 @@ mod tests {
             let outward = (centre - Vec3::new(0.5, 0.25, 0.05)).dot(n) > 0.0;
             assert_eq!(*side, if outward { OUTWARD } else { INWARD }, "face {f}");
         }
+    }
+
+    #[test]
+    fn a_doubled_closed_box_has_twelve_faces_wound_outwards_and_an_open_one_none() {
+        // Doubled faces (both windings, as PartNet ships them) would cancel each
+        // other in any inside test; the closed faces keep one of each.
+        let m = cuboid(Vec3::ZERO, Vec3::new(1.0, 0.5, 0.1), true, false);
+        let faces = closed_faces(&m);
+        assert_eq!(faces.len(), 12);
+        let centre = DVec3::new(0.5, 0.25, 0.05);
+        for t in &faces {
+            let n = (t[1] - t[0]).cross(t[2] - t[0]);
+            assert!(n.dot((t[0] + t[1] + t[2]) / 3.0 - centre) > 0.0, "{t:?}");
+        }
+        assert!(closed_faces(&cuboid(Vec3::ZERO, Vec3::ONE, true, true)).is_empty());
     }
 
     #[test]

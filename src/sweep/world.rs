@@ -74,8 +74,8 @@ pub struct World {
     poses: Vec<Option<Pose>>,
     /// The same in double precision, for the exact triangle tests.
     poses64: Vec<Option<DAffine3>>,
-    /// Every joint's value at the last poses (mimics resolved).
-    values: Vec<f64>,
+    /// The joint values of the last poses (independent joints).
+    posed: Vec<f64>,
     pub pose_queries: usize,
     pub pair_tests: usize,
     /// Distance (world units) a vertex must be inside another mesh to count as contained.
@@ -141,7 +141,7 @@ impl World {
             narrow: NarrowPhase::new(),
             poses: vec![None; n],
             poses64: vec![None; n],
-            values: Vec::new(),
+            posed: Vec::new(),
             pose_queries: 0,
             pair_tests: 0,
             contain_margin: 0.0,
@@ -270,7 +270,7 @@ impl World {
             spacing,
             tol + near as f64,
         );
-        pair.rest_values = self.values.clone();
+        pair.rest_values = self.posed.clone();
         Some(pair)
     }
 
@@ -278,6 +278,8 @@ impl World {
     /// through the one joint between them that changed, or several.
     fn path_since(&self, a: usize, b: usize, rest: &[f64]) -> super::depth::Path {
         use super::depth::Path;
+        // Mimics resolved: a follower between them moves with its leader.
+        let (now, rest) = (self.kin.resolve(&self.posed), self.kin.resolve(rest));
         let above = |mut l: usize| {
             let mut joints = Vec::new();
             // Bounded walk: a malformed tree must not loop.
@@ -298,7 +300,7 @@ impl World {
             .iter()
             .filter(|j| !jb.contains(j))
             .chain(jb.iter().filter(|j| !ja.contains(j)))
-            .filter(|&&j| self.values.get(j) != rest.get(j));
+            .filter(|&&j| now.get(j) != rest.get(j));
         match (moved.next(), moved.next()) {
             (None, _) => Path::Line,
             (Some(&j), None) => match self.kin.joints[j]
@@ -306,7 +308,7 @@ impl World {
                 .map(|kj| kj.kind.is_rotational())
             {
                 Some(true) => Path::Arc {
-                    turn: self.values[j] - rest[j],
+                    turn: now[j] - rest[j],
                 },
                 _ => Path::Line,
             },
@@ -325,7 +327,8 @@ impl World {
         Some(sum / v.len().max(1) as f64)
     }
 
-    /// The deepest excess crossing of a sheet pair not stored in the world.
+    /// The deepest excess crossing of sheet pair `sp` (stored in the world or
+    /// not) at the last poses.
     pub fn loose_sheet_depth(
         &self,
         sp: &super::depth::SheetPair,
@@ -371,15 +374,7 @@ impl World {
     /// units and coordinates, looking `reach` past each point's allowance.
     pub fn sheet_depth(&mut self, i: usize, tol: f64, reach: f64) -> Option<super::depth::Deepest> {
         self.pair_tests += 1;
-        let sp = self.sheet_pairs.get(i)?;
-        let (pa, pb) = (self.poses64[sp.a]?, self.poses64[sp.b]?);
-        sp.deepest(
-            &pa,
-            &pb,
-            self.path_since(sp.a, sp.b, &sp.rest_values),
-            tol,
-            reach,
-        )
+        self.loose_sheet_depth(self.sheet_pairs.get(i)?, tol, reach)
     }
 
     /// Distance between the world boxes of sheet pair `i`'s two bands.
@@ -433,7 +428,8 @@ impl World {
     /// GJK tests on every overlapping pair were most of the cost (measured on PR2).
     pub fn pose_links(&mut self, q: &[f64]) {
         let poses = self.kin.link_poses(q);
-        self.values = self.kin.resolve(q);
+        self.posed.clear();
+        self.posed.extend_from_slice(q);
         for (link, body) in self.body_of.iter().enumerate() {
             let (Some(body), Some(Some(p))) = (body, poses.get(link)) else {
                 continue;
