@@ -72,10 +72,11 @@ impl Sheet {
     /// The faces of `mesh`, a part of `part` whose solids decide which
     /// crossings are entries ([`material::sides`]).
     pub fn of_part(mesh: &TriMesh, part: &TriMesh) -> Sheet {
+        let (material, solids) = material::sides_and_solids(mesh, part);
         Sheet {
-            material: material::sides(mesh, part),
+            material,
             part: Some(part.clone()),
-            solids: solid_mesh(&material::closed_faces(part)),
+            solids: solid_mesh(&solids),
             ..Sheet::new(mesh)
         }
     }

@@ -45,13 +45,19 @@ pub const OPEN_SHARE: f64 = 0.05;
 /// corner positions, in the same frame), as [`OUTWARD`], [`INWARD`] or
 /// [`SHEET`].
 pub fn sides(faces: &TriMesh, part: &TriMesh) -> Vec<i8> {
+    sides_and_solids(faces, part).0
+}
+
+/// [`sides`] and [`closed_faces`] together, reading `part` once.
+pub fn sides_and_solids(faces: &TriMesh, part: &TriMesh) -> (Vec<i8>, Vec<[DVec3; 3]>) {
     let solids = Solids::new(part);
-    (0..faces.num_triangles() as u32)
+    let sides = (0..faces.num_triangles() as u32)
         .map(|f| {
             let t = faces.triangle(f);
             solids.side([t.a, t.b, t.c])
         })
-        .collect()
+        .collect();
+    (sides, solids.closed())
 }
 
 type Key = (u32, u32, u32);
@@ -63,14 +69,7 @@ fn key(p: Vec3) -> Key {
 /// The faces of `part`'s closed patches, once each and wound outwards: the
 /// surface of its solids.
 pub fn closed_faces(part: &TriMesh) -> Vec<[DVec3; 3]> {
-    let solids = Solids::new(part);
-    solids
-        .wound
-        .iter()
-        .zip(&solids.solid)
-        .filter(|(_, s)| **s)
-        .map(|(c, _)| c.map(|v| solids.points[v as usize]))
-        .collect()
+    Solids::new(part).closed()
 }
 
 /// A part's faces, welded, deduplicated and wound outwards where they close.
@@ -189,6 +188,16 @@ impl Solids {
             wound,
             solid,
         }
+    }
+
+    /// The faces of the closed patches, wound outwards.
+    fn closed(&self) -> Vec<[DVec3; 3]> {
+        self.wound
+            .iter()
+            .zip(&self.solid)
+            .filter(|(_, s)| **s)
+            .map(|(c, _)| c.map(|v| self.points[v as usize]))
+            .collect()
     }
 
     /// The material side of the face with these corners, for its winding.
