@@ -217,6 +217,7 @@ impl Sheet {
     fn within(&self, f: usize, p: DVec3, margin: f64, slack: f64) -> bool {
         let t = &self.tris[f];
         let n = self.normals[f];
+        let mut outside = false;
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);
             let inward = n.cross(b - a).normalize_or_zero();
@@ -225,8 +226,20 @@ impl Sheet {
             if e < need {
                 return false;
             }
+            outside |= e < 0.0;
         }
-        (0..3).all(|k| !self.fold_corner[f][k] || (p - t[k]).length() >= margin)
+        // Past an edge, within `slack` of the face itself: each edge's strip
+        // alone would reach far beyond the sharp corner of a sliver.
+        let p = p - n * n.dot(p - t[0]);
+        let near = || {
+            (0..3).any(|k| {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                let s = ((p - a).dot(b - a) / (b - a).length_squared().max(1e-300)).clamp(0.0, 1.0);
+                p.distance(a + (b - a) * s) <= slack
+            })
+        };
+        (!outside || near())
+            && (0..3).all(|k| !self.fold_corner[f][k] || (p - t[k]).length() >= margin)
     }
 }
 
@@ -309,6 +322,40 @@ impl Arc {
         }
         let t = last?;
         Some(self.c + along + perp * t.cos() + side * t.sin())
+    }
+
+    /// The box of the arc from `p0`, `(min, max)`: its ends and, per
+    /// coordinate, the turning points x(t) = X + P cos t + S sin t passes.
+    fn bounds(&self, p0: DVec3) -> (DVec3, DVec3) {
+        let w = p0 - self.c;
+        let along = self.u * self.u.dot(w);
+        let (perp, centre) = (w - along, self.c + along);
+        let side = self.u.cross(perp);
+        let at = |t: f64| centre + perp * t.cos() + side * t.sin();
+        let (lo, hi) = (self.psi.min(0.0), self.psi.max(0.0));
+        let (mut min, mut max) = (at(lo).min(at(hi)), at(lo).max(at(hi)));
+        for k in 0..3 {
+            let (pk, sk) = (perp[k], side[k]);
+            let radius = pk.hypot(sk);
+            let theta = sk.atan2(pk);
+            let first = ((lo - theta) / std::f64::consts::PI).ceil() as i64;
+            let mut t = theta + std::f64::consts::PI * first as f64;
+            // At most three turning points in one turn; past that the whole circle.
+            for _ in 0..3 {
+                if t > hi {
+                    break;
+                }
+                let x = centre[k] + pk * t.cos() + sk * t.sin();
+                min[k] = min[k].min(x);
+                max[k] = max[k].max(x);
+                t += std::f64::consts::PI;
+            }
+            if hi - lo >= std::f64::consts::TAU {
+                min[k] = min[k].min(centre[k] - radius);
+                max[k] = max[k].max(centre[k] + radius);
+            }
+        }
+        (min, max)
     }
 }
 
@@ -452,6 +499,15 @@ impl Watch {
             if !bound.contains_local_point(p.as_vec3()) {
                 continue;
             }
+            // A point on the far side of a face got there by moving: its depth
+            // is at most how far it moved since rest (and a tolerance, when it
+            // rested on the face). Points that cannot beat the deepest so far are
+            // skipped, and no face farther than that bound is looked at.
+            let moved = p.distance(self.rest[i]) + tol;
+            if moved - self.allowance[i] <= best.map_or(0.0, |b| b.excess) {
+                continue;
+            }
+            let reach = reach.min(moved + tol);
             let d = self.point_depth(i, mesh, sheet, x_to_y, arc.as_ref(), tol, reach)
                 - self.allowance[i];
             if d > best.map_or(0.0, |b| b.excess) {
@@ -474,8 +530,18 @@ impl Watch {
     ) -> f64 {
         let p = x_to_y.transform_point3(self.points[i]);
         let p0 = self.rest[i];
-        let r = reach as f32;
-        let query = Aabb::new(p.as_vec3() - Vec3::splat(r), p.as_vec3() + Vec3::splat(r));
+        // A face it went through holds the point where its path met the face's
+        // plane (within a tolerance): only faces near the path are looked at.
+        let (lo, hi) = match arc {
+            Some(arc) => arc.bounds(p0),
+            None => (p0.min(p), p0.max(p)),
+        };
+        let slack = DVec3::splat(2.0 * tol + 1e-6 * p.abs().max_element());
+        let (lo, hi) = ((lo - slack).max(p - reach), (hi + slack).min(p + reach));
+        if lo.cmpgt(hi).any() {
+            return 0.0;
+        }
+        let query = Aabb::new(lo.as_vec3(), hi.as_vec3());
         let mut depth: f64 = 0.0;
         let mut past_solid: f64 = 0.0;
         for f in mesh.bvh().intersect_aabb(&query) {
@@ -972,5 +1038,58 @@ mod tests {
         // below the top face, but 5 mm from the side and the bottom.
         let along = depth(DVec3::new(0.95, 0.5, 0.025), DVec3::new(0.045, 0.0, -0.02));
         assert!((along - 0.005).abs() < 1e-6, "{along}");
+    }
+
+    #[test]
+    fn an_arcs_box_holds_every_point_of_it_and_touches_its_extremes() {
+        let mut seed = 7_u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..200 {
+            let u = DVec3::new(rnd(), rnd(), rnd()).normalize();
+            let arc = Arc {
+                u,
+                c: DVec3::new(rnd(), rnd(), rnd()),
+                psi: 8.0 * rnd(),
+            };
+            let p0 = DVec3::new(rnd(), rnd(), rnd()) * 2.0;
+            let (lo, hi) = arc.bounds(p0);
+            let w = p0 - arc.c;
+            let along = u * u.dot(w);
+            let perp = w - along;
+            let (mut slo, mut shi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+            for k in 0..=4000 {
+                let t = arc.psi * k as f64 / 4000.0;
+                let x = arc.c + along + perp * t.cos() + u.cross(perp) * t.sin();
+                assert!(x.cmpge(lo - 1e-9).all() && x.cmple(hi + 1e-9).all());
+                (slo, shi) = (slo.min(x), shi.max(x));
+            }
+            assert!((slo - lo).abs().max_element() < 1e-4 && (shi - hi).abs().max_element() < 1e-4);
+        }
+    }
+
+    #[test]
+    fn the_slack_past_a_smooth_edge_ends_a_slack_away_from_a_sliver() {
+        // A sliver (1 long, 0.01 wide at its end) between two coplanar faces
+        // on its long edges, so both are smooth; its short end is a rim.
+        let v = [
+            [0.0, 0.0],
+            [1.0, -0.005],
+            [1.0, 0.005],
+            [0.5, 1.0],
+            [0.5, -1.0],
+        ]
+        .map(|[x, y]| Vec3::new(x, y, 0.0));
+        let mesh = TriMesh::new(v.to_vec(), vec![[0, 1, 2], [0, 2, 3], [0, 4, 1]]).unwrap();
+        let sheet = Sheet::new(&mesh);
+        // Just past a long edge: within the slack, the neighbour takes over.
+        assert!(sheet.within(0, DVec3::new(0.5, 0.006, 0.0), 0.01, 0.01));
+        // Half a unit beyond the sharp corner, yet within 0.01 of both long
+        // edges' lines: not on the face.
+        assert!(!sheet.within(0, DVec3::new(-0.5, 0.0, 0.0), 0.01, 0.01));
     }
 }
