@@ -249,11 +249,27 @@ impl Sheet {
 pub enum Path {
     /// A slide, or no motion: the straight segment is the path.
     Line,
-    /// A turn of this many radians about one axis (its sign does not matter;
-    /// more than π goes the long way round).
-    Arc { turn: f64 },
+    /// A turn of the watched points by `turn` radians about `axis` (a unit
+    /// direction, in the frame of the faces they are watched against), the
+    /// right-hand way for a positive turn: more than π goes the long way
+    /// round, and a half turn has a side.
+    Arc { turn: f64, axis: DVec3 },
     /// Several joints moved: the straight segment stands in for the path.
     Chord,
+}
+
+impl Path {
+    /// The same path seen from the other part: the turn reversed, the axis
+    /// carried by `to_frame` (a rotation) into that part's frame.
+    pub fn seen_by(self, turn_sign: f64, to_frame: &DAffine3) -> Path {
+        match self {
+            Path::Arc { turn, axis } => Path::Arc {
+                turn: turn_sign * turn,
+                axis: to_frame.transform_vector3(axis).normalize_or_zero(),
+            },
+            other => other,
+        }
+    }
 }
 
 /// The arc a rest point follows in `y`'s frame: about the line through `c`
@@ -265,32 +281,31 @@ struct Arc {
 }
 
 impl Arc {
-    /// The screw of `m` (a rotation about a fixed line: one revolute joint),
-    /// turned by the angle whose size is `turn` (choosing the long way when
-    /// the joint turned more than π). `None` for a turn too small to tell
-    /// from a segment.
-    fn of(m: &DAffine3, turn: f64) -> Option<Arc> {
-        let (mut u, mut phi) = glam::DQuat::from_mat3(&m.matrix3).to_axis_angle();
-        if phi > std::f64::consts::PI {
-            (u, phi) = (-u, std::f64::consts::TAU - phi);
+    /// The line about which `m` (a rotation about a fixed line: one revolute
+    /// joint) turns points by `turn` about unit `axis`. `None` for a turn
+    /// too small to tell from a segment, or when `m` is not that turn (the
+    /// segment then stands in).
+    fn of(m: &DAffine3, turn: f64, axis: DVec3) -> Option<Arc> {
+        let u = axis;
+        let phi = turn.rem_euclid(std::f64::consts::TAU);
+        let near_whole = phi.min(std::f64::consts::TAU - phi);
+        if near_whole < 1e-7 || !u.is_normalized() {
+            return None;
         }
-        if phi < 1e-7 || !u.is_finite() {
+        let rotation = glam::DMat3::from_axis_angle(u, turn);
+        if (rotation - m.matrix3)
+            .abs()
+            .to_cols_array()
+            .iter()
+            .any(|e| *e > 1e-6)
+        {
             return None;
         }
         let t = m.translation;
         let v = t - u * u.dot(t);
         // The point c on the axis with (I − R)c = v: ½(v + cot(φ/2) u × v).
         let c = 0.5 * (v + u.cross(v) / (0.5 * phi).tan());
-        let tau = std::f64::consts::TAU;
-        let psi = (-2..=2)
-            .map(|k| phi + tau * f64::from(k))
-            .min_by(|x, y| {
-                (x.abs() - turn.abs())
-                    .abs()
-                    .total_cmp(&(y.abs() - turn.abs()).abs())
-            })
-            .unwrap_or(phi);
-        Some(Arc { u, c, psi })
+        Some(Arc { u, c, psi: turn })
     }
 
     /// Where the arc from `p0` last meets the plane through `a` with unit
@@ -489,7 +504,7 @@ impl Watch {
         reach: f64,
     ) -> Option<Deepest> {
         let arc = match path {
-            Path::Arc { turn } => Arc::of(&(*x_to_y * self.rest_map.inverse()), turn),
+            Path::Arc { turn, axis } => Arc::of(&(*x_to_y * self.rest_map.inverse()), turn, axis),
             Path::Line | Path::Chord => None,
         };
         let bound = mesh.local_aabb().loosened(reach as f32);
@@ -559,7 +574,14 @@ impl Watch {
             let side0 = if !resting {
                 d0.signum()
             } else if let Some(side) = self.material_side(i, n) {
-                // Resting on the face, its own material on one side of it.
+                // Resting on the face, its own material on one side of it; when
+                // the other part lies on that side too (two door fronts flush
+                // in one plane, a drawer along the inside of its carcass), the
+                // point leaves both moving off it, and enters both moving in.
+                let dy = n.dot(self.bulk[1] - a);
+                if dy.abs() > tol && dy.signum() == side {
+                    continue;
+                }
                 side
             } else {
                 // Resting on the face: its side is its own part's, when the two
@@ -702,8 +724,9 @@ impl SheetPair {
     }
 
     /// The deepest excess crossing either way with `a` and `b` at `pa`, `pb`
-    /// (world units), looking `reach` past the deepest allowance; the point in
-    /// world coordinates.
+    /// (world units), `a` having moved along `path` relative to `b` (an arc's
+    /// axis in world coordinates), looking `reach` past the deepest allowance;
+    /// the point in world coordinates.
     pub fn deepest(
         &self,
         pa: &DAffine3,
@@ -719,7 +742,8 @@ impl SheetPair {
             let w = &self.watches[k];
             let (mesh, sheet) = &self.sheets[k];
             let r = reach + w.max_allowance();
-            if let Some(d) = w.deepest(mesh, sheet, t, path, tol, r)
+            let seen = path.seen_by([1.0, -1.0][k], &frame.inverse());
+            if let Some(d) = w.deepest(mesh, sheet, t, seen, tol, r)
                 && d.excess > best.map_or(0.0, |b| b.excess)
             {
                 best = Some(Deepest {
@@ -920,13 +944,17 @@ mod tests {
             w.deepest(&sheet_mesh, &sheet, &turn(q), path, 1e-3, 1.0)
                 .map_or(0.0, |d| d.excess)
         };
-        assert_eq!(depth(round, Path::Arc { turn: round }), 0.0);
+        let arc = |turn: f64| Path::Arc {
+            turn,
+            axis: DVec3::Y,
+        };
+        assert_eq!(depth(round, arc(round)), 0.0);
         // The straight segment from rest would have cut through the sheet.
         assert!((depth(round, Path::Chord) - (-below.z)).abs() < 1e-9);
         // The short way round goes through the sheet at x = 0.9 − r.
         let through = round - std::f64::consts::TAU;
         assert!(0.9 - r > 0.0);
-        let d = depth(through, Path::Arc { turn: through });
+        let d = depth(through, arc(through));
         assert!((d - (-below.z)).abs() < 1e-9, "{d}");
     }
 
@@ -1091,5 +1119,40 @@ mod tests {
         // Half a unit beyond the sharp corner, yet within 0.01 of both long
         // edges' lines: not on the face.
         assert!(!sheet.within(0, DVec3::new(-0.5, 0.0, 0.0), 0.01, 0.01));
+    }
+
+    #[test]
+    fn a_half_turn_goes_the_way_the_joint_turned() {
+        // A point 0.1 above the unit sheet near its rim, turned half round a
+        // hinge line along y at x = 0.9: both ways end 0.1 under the sheet;
+        // the right-hand way passes over the rim (x = 1.012), the other way
+        // through the sheet (x = 0.788).
+        let sheet_mesh = unit_sheet();
+        let sheet = Sheet::new(&sheet_mesh);
+        let (hinge, p0) = (DVec3::new(0.9, 0.0, 0.0), DVec3::new(0.85, 0.5, 0.1));
+        let w = Watch::new(
+            vec![p0],
+            &DAffine3::IDENTITY,
+            [DVec3::new(0.5, 0.5, 0.3), DVec3::new(0.5, 0.5, -0.1)],
+        );
+        let half = DAffine3::from_translation(hinge)
+            * DAffine3::from_axis_angle(DVec3::Y, std::f64::consts::PI)
+            * DAffine3::from_translation(-hinge);
+        let depth = |turn: f64| {
+            w.deepest(
+                &sheet_mesh,
+                &sheet,
+                &half,
+                Path::Arc {
+                    turn,
+                    axis: DVec3::Y,
+                },
+                1e-3,
+                1.0,
+            )
+            .map_or(0.0, |d| d.excess)
+        };
+        assert_eq!(depth(std::f64::consts::PI), 0.0);
+        assert!((depth(-std::f64::consts::PI) - 0.1).abs() < 1e-9);
     }
 }

@@ -76,6 +76,9 @@ pub struct World {
     poses64: Vec<Option<DAffine3>>,
     /// The joint values of the last poses (independent joints).
     posed: Vec<f64>,
+    /// Every link's frame at the last poses (asset units), bodies or not:
+    /// where a joint's axis points.
+    frames: Vec<Option<DAffine3>>,
     pub pose_queries: usize,
     pub pair_tests: usize,
     /// Distance (world units) a vertex must be inside another mesh to count as contained.
@@ -142,6 +145,7 @@ impl World {
             poses: vec![None; n],
             poses64: vec![None; n],
             posed: Vec::new(),
+            frames: Vec::new(),
             pose_queries: 0,
             pair_tests: 0,
             contain_margin: 0.0,
@@ -303,15 +307,21 @@ impl World {
             .filter(|&&j| now.get(j) != rest.get(j));
         match (moved.next(), moved.next()) {
             (None, _) => Path::Line,
-            (Some(&j), None) => match self.kin.joints[j]
-                .as_ref()
-                .map(|kj| kj.kind.is_rotational())
-            {
-                Some(true) => Path::Arc {
-                    turn: now[j] - rest[j],
-                },
-                _ => Path::Line,
-            },
+            (Some(&j), None) => {
+                let Some(kj) = self.kin.joints[j].as_ref() else {
+                    return Path::Line;
+                };
+                let frame = self.frames.get(kj.child).copied().flatten();
+                match (kj.kind.is_rotational(), kj.axis, frame) {
+                    // `a`'s side turns by the joint's turn when `a` hangs below it.
+                    (true, Some(axis), Some(frame)) => Path::Arc {
+                        turn: if ja.contains(&j) { 1.0 } else { -1.0 } * (now[j] - rest[j]),
+                        axis: frame.transform_vector3(axis).normalize_or_zero(),
+                    },
+                    (true, ..) => Path::Chord,
+                    _ => Path::Line,
+                }
+            }
             _ => Path::Chord,
         }
     }
@@ -427,7 +437,8 @@ impl World {
     /// candidate pairs are known and culled by their boxes, and the narrow phase's
     /// GJK tests on every overlapping pair were most of the cost (measured on PR2).
     pub fn pose_links(&mut self, q: &[f64]) {
-        let poses = self.kin.link_poses(q);
+        self.frames = self.kin.link_poses(q);
+        let poses = &self.frames;
         self.posed.clear();
         self.posed.extend_from_slice(q);
         for (link, body) in self.body_of.iter().enumerate() {
