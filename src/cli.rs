@@ -36,7 +36,9 @@ pub enum Command {
         code: Option<String>,
     },
     /// Sweep a URDF and write a copy whose limits stop at the first contacts
-    /// (only the `lower`/`upper` values of the affected <limit> elements change).
+    /// (only the `lower`/`upper` values of the affected <limit> elements change);
+    /// `--inertia` also writes computed <inertial> elements, `--inertia --no-limits`
+    /// only those.
     Calibrate(CalibrateArgs),
     /// Snap joint axes and pivots to the geometry (hinge lines, symmetry axes, bounding
     /// boxes) and write a copy; the child's origins are compensated, so nothing moves at q = 0.
@@ -426,6 +428,17 @@ pub struct CalibrateArgs {
     /// `--density`) for links whose own is missing or unusable; nothing else changes.
     #[arg(long)]
     pub inertia: bool,
+    /// With --inertia: write only the inertials; no sweep, every limit (and every
+    /// other byte) stays as it was.
+    #[arg(
+        long,
+        requires = "inertia",
+        conflicts_with_all = [
+            "margin", "tolerance", "step", "graze", "depth", "skip_adjacent", "snap",
+            "limit_continuous",
+        ]
+    )]
+    pub no_limits: bool,
     /// Density (kg/m³) for `--inertia`.
     #[arg(long, default_value_t = crate::sim::inertial::DEFAULT_DENSITY)]
     pub density: f64,
@@ -940,6 +953,21 @@ fn calibrate(args: CalibrateArgs) -> i32 {
         packages: PackageMap::from_env(args.packages.clone()),
         ..Default::default()
     };
+    if args.no_limits {
+        let patched = match write_inertials(&args, &load, &text) {
+            Ok(p) => p,
+            Err(code) => return code,
+        };
+        if let Err(e) = crate::fsutil::write_atomic(&out, patched.as_bytes()) {
+            eprintln!("articheck: cannot write {}: {e}", out.display());
+            return EXIT_USAGE;
+        }
+        println!(
+            "limits not calibrated (--no-limits); wrote {}",
+            out.display()
+        );
+        return EXIT_PASS;
+    }
     let mut text = text;
     if args.snap {
         let asset = crate::model::Asset::from_bytes(&args.urdf, text.as_bytes(), &load);
@@ -999,29 +1027,9 @@ fn calibrate(args: CalibrateArgs) -> i32 {
     let mut patched = patched;
     if args.inertia {
         // From the calibrated text, so that snapped origins are those measured.
-        let asset = crate::model::Asset::from_bytes(&args.urdf, patched.as_bytes(), &load);
-        match crate::sim::inertial::write_computed(&asset, &patched, args.density) {
-            Ok((text, written)) => {
-                for w in &written {
-                    println!(
-                        "link `{}`: {} computed <inertial> ({:.6} kg at {} kg/m³)",
-                        w.link,
-                        if w.replaced {
-                            "replaced by a"
-                        } else {
-                            "added a"
-                        },
-                        w.mass,
-                        args.density
-                    );
-                }
-                println!("{} inertial(s) written", written.len());
-                patched = text;
-            }
-            Err(e) => {
-                eprintln!("articheck: {}: {e}", args.urdf.display());
-                return EXIT_FAIL;
-            }
+        match write_inertials(&args, &load, &patched) {
+            Ok(text) => patched = text,
+            Err(code) => return code,
         }
     }
     if let Err(e) = crate::fsutil::write_atomic(&out, patched.as_bytes()) {
@@ -1033,6 +1041,35 @@ fn calibrate(args: CalibrateArgs) -> i32 {
     }
     println!("{} limit(s) changed; wrote {}", edits.len(), out.display());
     EXIT_PASS
+}
+
+/// `text` with computed `<inertial>` elements written (`calibrate --inertia`), each
+/// one listed on stdout; the exit code on failure.
+fn write_inertials(args: &CalibrateArgs, load: &LoadOptions, text: &str) -> Result<String, i32> {
+    let asset = crate::model::Asset::from_bytes(&args.urdf, text.as_bytes(), load);
+    match crate::sim::inertial::write_computed(&asset, text, args.density) {
+        Ok((text, written)) => {
+            for w in &written {
+                println!(
+                    "link `{}`: {} computed <inertial> ({:.6} kg at {} kg/m³)",
+                    w.link,
+                    if w.replaced {
+                        "replaced by a"
+                    } else {
+                        "added a"
+                    },
+                    w.mass,
+                    args.density
+                );
+            }
+            println!("{} inertial(s) written", written.len());
+            Ok(text)
+        }
+        Err(e) => {
+            eprintln!("articheck: {}: {e}", args.urdf.display());
+            Err(EXIT_FAIL)
+        }
+    }
 }
 
 fn snap(args: SnapArgs) -> i32 {

@@ -203,3 +203,190 @@ fn graze_without_depth_is_a_usage_error_that_says_what_to_add() {
         );
     }
 }
+
+/// Two box links without `<inertial>`: a wall (its collision box turned a quarter turn
+/// about z) and a door hinged at the origin whose upper limit, 1.5 rad, swings it
+/// through the wall (first contact near 0.34 rad).
+const BOXES: &str = r#"<?xml version="1.0"?>
+<!-- no inertials anywhere; keep me -->
+<robot name="boxes">
+  <link name="wall">
+    <collision><origin xyz="0.3 0.21 0.4" rpy="0 0 1.5707963267948966"/><geometry><box size="0.02 0.6 0.8"/></geometry></collision>
+  </link>
+  <link name="door">
+    <collision><origin xyz="0.3 -0.012 0.4"/><geometry><box size="0.6 0.02 0.8"/></geometry></collision>
+  </link>
+  <joint name="hinge" type="revolute">
+    <parent link="wall"/><child link="door"/>
+    <axis xyz="0 0 1"/><limit lower="0" upper="1.5" effort="10" velocity="1"/>
+  </joint>
+</robot>
+"#;
+
+/// A solid box's closed form: mass, centre, and the inertia about it (axis-aligned
+/// sides `size` in the link frame).
+fn box_inertial(density: f64, centre: [f64; 3], size: [f64; 3]) -> (f64, [f64; 3], [[f64; 3]; 3]) {
+    let m = density * size[0] * size[1] * size[2];
+    let [a, b, c] = size.map(|s| s * s);
+    let d = [m / 12.0 * (b + c), m / 12.0 * (a + c), m / 12.0 * (a + b)];
+    let mut i = [[0.0; 3]; 3];
+    for k in 0..3 {
+        i[k][k] = d[k];
+    }
+    (m, centre, i)
+}
+
+/// The `<inertial>` of link `link` in `text`: mass, origin xyz, tensor.
+fn written_inertial(text: &str, link: &str) -> (f64, [f64; 3], [[f64; 3]; 3]) {
+    let start = text.find(&format!("<link name=\"{link}\">")).unwrap();
+    let el = &text[start..start + text[start..].find("</inertial>").unwrap()];
+    let attr = |name: &str| -> f64 {
+        let key = format!(" {name}=\"");
+        let i = el.find(&key).unwrap_or_else(|| panic!("{link}: no {name}")) + key.len();
+        el[i..i + el[i..].find('"').unwrap()].parse().unwrap()
+    };
+    let xyz = {
+        let i = el.find("xyz=\"").unwrap() + 5;
+        let v: Vec<f64> = el[i..i + el[i..].find('"').unwrap()]
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect();
+        [v[0], v[1], v[2]]
+    };
+    let (xx, xy, xz, yy, yz, zz) = (
+        attr("ixx"),
+        attr("ixy"),
+        attr("ixz"),
+        attr("iyy"),
+        attr("iyz"),
+        attr("izz"),
+    );
+    (
+        attr("value"),
+        xyz,
+        [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]],
+    )
+}
+
+fn codes(urdf: &Path) -> Vec<String> {
+    let check = articheck()
+        .args(["check", "--format", "json", "--no-sweep"])
+        .arg(urdf)
+        .output()
+        .unwrap();
+    let report: serde_json::Value = serde_json::from_slice(&check.stdout).unwrap();
+    report["assets"][0]["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["code"].as_str().unwrap().to_string())
+        .collect()
+}
+
+/// `calibrate --inertia [--no-limits] --density 700` through the binary: the written
+/// inertials are the closed-form boxes' within 1e-9 (relative to the largest entry),
+/// the input is untouched, the re-check has no missing-inertial finding; with
+/// `--no-limits` nothing but the inertials changed, without it the limit that
+/// passes through the wall was narrowed too and nothing else changed.
+#[test]
+fn calibrate_inertia_writes_the_closed_form_boxes_and_no_limits_keeps_the_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = dir.path().join("boxes.urdf");
+    std::fs::write(&urdf, BOXES).unwrap();
+    assert!(
+        codes(&urdf).iter().any(|c| c == "I001"),
+        "the door has no mass"
+    );
+    let density = 700.0;
+    let truth = [
+        (
+            "wall",
+            box_inertial(density, [0.3, 0.21, 0.4], [0.6, 0.02, 0.8]),
+        ),
+        (
+            "door",
+            box_inertial(density, [0.3, -0.012, 0.4], [0.6, 0.02, 0.8]),
+        ),
+    ];
+    for only in [true, false] {
+        let out = dir.path().join(format!("out_{only}.urdf"));
+        let mut cmd = articheck();
+        cmd.args(["calibrate", "--inertia", "--density", "700"])
+            .arg(&urdf)
+            .arg("-o")
+            .arg(&out);
+        if only {
+            cmd.arg("--no-limits");
+        }
+        let run = cmd.output().unwrap();
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        assert_eq!(std::fs::read_to_string(&urdf).unwrap(), BOXES, "input kept");
+        let text = std::fs::read_to_string(&out).unwrap();
+        for (link, (m, c, i)) in &truth {
+            let (wm, wc, wi) = written_inertial(&text, link);
+            let scale = i.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+            assert!((wm - m).abs() <= 1e-9 * m, "{link}: mass {wm} vs {m}");
+            for k in 0..3 {
+                assert!(
+                    (wc[k] - c[k]).abs() <= 1e-9 * 0.5,
+                    "{link}: com {wc:?} vs {c:?}"
+                );
+                for l in 0..3 {
+                    assert!(
+                        (wi[k][l] - i[k][l]).abs() <= 1e-9 * scale,
+                        "{link}: inertia {wi:?} vs {i:?}"
+                    );
+                }
+            }
+        }
+        let rest = common::without_elements(text.clone(), "<inertial>", "</inertial>");
+        if only {
+            assert_eq!(rest, BOXES, "--no-limits: only the inertials may change");
+        } else {
+            assert_ne!(
+                rest, BOXES,
+                "the hinge's upper limit passes through the wall"
+            );
+            assert_eq!(
+                without_limit_values(&rest),
+                without_limit_values(BOXES),
+                "only limit values and inertials may change"
+            );
+        }
+        let after = codes(&out);
+        assert!(
+            !after.iter().any(|c| c.starts_with("I00")),
+            "inertial findings after calibrate --inertia: {after:?}"
+        );
+    }
+}
+
+/// `--no-limits` without `--inertia` would write nothing, and with a sweep flag one of
+/// the two would be ignored: both are usage errors, and nothing is written.
+#[test]
+fn no_limits_needs_inertia_and_no_sweep_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = dir.path().join("boxes.urdf");
+    std::fs::write(&urdf, BOXES).unwrap();
+    let out = dir.path().join("out.urdf");
+    for extra in [
+        &["--no-limits"][..],
+        &["--inertia", "--no-limits", "--margin", "0.1"],
+        &["--inertia", "--no-limits", "--snap"],
+    ] {
+        let run = articheck()
+            .arg("calibrate")
+            .arg(&urdf)
+            .arg("-o")
+            .arg(&out)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert_eq!(run.status.code(), Some(2), "{extra:?}");
+    }
+    assert!(!out.exists());
+}

@@ -1,5 +1,7 @@
 //! The dynamics stage against closed-form truth (`articheck gen dynamics`).
 
+mod common;
+
 use articheck::model::{Asset, LoadOptions};
 use articheck::sim::{self, build::BuildOptions, run};
 use serde_json::Value;
@@ -646,14 +648,7 @@ fn calibrate_inertia_round_trips_and_changes_nothing_else() {
     // Every other byte: drop each written element (with the whitespace the writer put
     // after an inserted one) and the replaced zero-mass element (with its own trailing
     // whitespace, which the new element inherits): the rest must be identical.
-    fn strip(mut s: String, element_start: &str) -> String {
-        while let Some(i) = s.find(element_start) {
-            let end = i + s[i..].find("</inertial>").unwrap() + "</inertial>".len();
-            let ws = s[end..].len() - s[end..].trim_start().len();
-            s.replace_range(i..end + ws, "");
-        }
-        s
-    }
+    let strip = |s: String, start: &str| common::without_elements(s, start, "</inertial>");
     let generated = r#"<inertial><origin xyz=""#;
     let old = r#"<inertial><mass value="0"/>"#;
     assert_eq!(out.matches(generated).count(), 2);

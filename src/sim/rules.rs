@@ -42,7 +42,7 @@ pub static COMPUTED_INERTIA: Rule = Rule {
     summary: "A link has no usable <inertial>; articheck computed mass, centre of mass and inertia from its geometry at the density (`--density`, default 1000 kg/m³), exactly for closed meshes and primitives, from the convex hull for open shells (flagged approximate).",
     why: "Every PartNet-Mobility link lacks an <inertial>. Simulators fill the gap each their own way (pybullet: 1 kg and unit inertia; MuJoCo: from the mesh), so the same file moves differently in each.",
     example: "link_1: 3.214 kg computed (exact, closed mesh)",
-    fix: "Write the computed values into the URDF: `articheck calibrate --inertia model.urdf -o fixed.urdf` (with the limit calibration; every other byte is kept).",
+    fix: "Write the computed values into the URDF: `articheck calibrate --inertia --no-limits model.urdf -o fixed.urdf` (only the <inertial> elements change; without `--no-limits` the limits are calibrated too).",
 };
 
 pub static IMPLAUSIBLE_MASS: Rule = Rule {

@@ -68,3 +68,16 @@ pub fn small_cabinets(dir: &std::path::Path, n: usize) -> Vec<PathBuf> {
         })
         .collect()
 }
+
+/// `text` without every element that starts with `element_start` (through its
+/// `</inertial>`-style end tag `end`) and the whitespace after it: what is left of a
+/// URDF once the elements a writer inserted or replaced are taken out.
+#[allow(dead_code)]
+pub fn without_elements(mut text: String, element_start: &str, end: &str) -> String {
+    while let Some(i) = text.find(element_start) {
+        let close = i + text[i..].find(end).expect("a closed element") + end.len();
+        let ws = text[close..].len() - text[close..].trim_start().len();
+        text.replace_range(i..close + ws, "");
+    }
+    text
+}
