@@ -16,6 +16,7 @@ pub mod fsutil;
 pub mod fxhash;
 pub mod mesh;
 pub mod model;
+pub mod panic;
 pub mod pipeline;
 pub mod render;
 pub mod report;

@@ -637,6 +637,17 @@ fn walk_pngs(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
     out
 }
 
+/// The page of the one asset of an HTML report written to `report`.
+fn only_asset_page(report: &Path) -> String {
+    let page = std::fs::read_dir(report)
+        .unwrap()
+        .flatten()
+        .find(|e| e.path().is_dir())
+        .map(|e| e.path().join("index.html"))
+        .unwrap();
+    std::fs::read_to_string(page).unwrap()
+}
+
 #[test]
 fn with_depth_the_report_plots_the_depth_against_the_joint_value() {
     let tmp = tempfile::tempdir().unwrap();
@@ -653,13 +664,7 @@ fn with_depth_the_report_plots_the_depth_against_the_joint_value() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1), "the door fails (C001)");
-    let page = std::fs::read_dir(&report)
-        .unwrap()
-        .flatten()
-        .find(|e| e.path().is_dir())
-        .map(|e| e.path().join("index.html"))
-        .unwrap();
-    let html = std::fs::read_to_string(page).unwrap();
+    let html = only_asset_page(&report);
     let svg = html
         .split("<svg class=\"depth\"")
         .nth(1)
@@ -669,4 +674,108 @@ fn with_depth_the_report_plots_the_depth_against_the_joint_value() {
     assert!(svg.contains("class=\"graze\""), "{svg}");
     assert_eq!(svg.matches("class=\"limit\"").count(), 2, "{svg}");
     assert!(!html.contains("http://"), "still self-contained");
+}
+
+/// The numbers of attribute `name` in every `<{tag} class="{class}"` of `svg`.
+fn attr_values(svg: &str, tag: &str, class: &str, name: &str) -> Vec<f64> {
+    svg.split(&format!("<{tag} class=\"{class}\""))
+        .skip(1)
+        .map(|el| {
+            let key = format!(" {name}=\"");
+            let i = el.find(&key).unwrap() + key.len();
+            el[i..i + el[i..].find('"').unwrap()].parse().unwrap()
+        })
+        .collect()
+}
+
+/// The pixel pairs of the `<polyline class="q">` of `svg`.
+fn q_points(svg: &str) -> Vec<[f64; 2]> {
+    articheck::report::plot::polyline_points(svg, "q").expect("a q(t) line")
+}
+
+/// `check --simulate --report`: the asset page plots each simulated joint's settle
+/// drift and each driven joint's q(t) during the reach test, inline, with finite
+/// coordinates inside the picture and at most 200 points a line. Drawn to scale: the
+/// hinge, which reaches both limits, touches both limit lines; the slider, stopped by
+/// its neighbour on the way down, stays clear of its lower limit line.
+#[test]
+fn with_simulate_the_report_plots_q_of_t_for_settle_and_reach() {
+    let tmp = tempfile::tempdir().unwrap();
+    articheck::scenario::generate("dynamics", tmp.path(), 0).unwrap();
+    let urdf = tmp
+        .path()
+        .join("dynamics/separated_pair/separated_pair.urdf");
+    let report = tmp.path().join("report");
+    let json = tmp.path().join("report.json");
+    let out = Command::new(bin())
+        .arg("check")
+        .arg(&urdf)
+        .args(["--simulate", "--format", "json", "--report"])
+        .arg(&report)
+        .arg("-o")
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(out.status.code().is_some_and(|c| c <= 1), "{out:?}");
+    let r: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let reach = r["assets"][0]["dynamics"]["reach"]
+        .as_array()
+        .unwrap()
+        .clone();
+    let mut joints: Vec<&str> = reach.iter().map(|x| x["joint"].as_str().unwrap()).collect();
+    joints.dedup();
+    assert_eq!(joints, ["left_hinge", "right_slide"]);
+    let html = only_asset_page(&report);
+    let plots = |class: &str| -> Vec<String> {
+        html.split(&format!("<svg class=\"{class}\""))
+            .skip(1)
+            .map(|s| s[..s.find("</svg>").unwrap()].to_string())
+            .collect()
+    };
+    let (drift, reached) = (plots("drift"), plots("reach"));
+    assert_eq!(drift.len(), 2, "a drift plot per simulated joint");
+    assert_eq!(reached.len(), joints.len(), "a reach plot per driven joint");
+    for svg in drift.iter().chain(&reached) {
+        let pts = q_points(svg);
+        assert!(pts.len() > 10 && pts.len() <= 200, "{}", pts.len());
+        assert!(
+            pts.iter().all(|p| p[0].is_finite()
+                && p[1].is_finite()
+                && (0.0..=360.0).contains(&p[0])
+                && (0.0..=140.0).contains(&p[1])),
+            "{svg}"
+        );
+    }
+    for (joint, svg) in joints.iter().zip(&reached) {
+        assert!(svg.contains(&format!("q(t) of {joint} ")), "{svg}");
+        let limits = attr_values(svg, "line", "limit", "y1"); // lower, upper
+        assert_eq!(limits.len(), 2);
+        let pts = q_points(svg);
+        // Pixel rows grow downward: the lowest value is the largest row.
+        let bottom = pts.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
+        let top = pts.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
+        let legs: Vec<&serde_json::Value> = reach.iter().filter(|x| x["joint"] == *joint).collect();
+        for leg in legs {
+            let (line, extreme) = if leg["direction"] == "lower" {
+                (limits[0], bottom)
+            } else {
+                (limits[1], top)
+            };
+            if leg["stopped_by"].is_null() {
+                assert!(
+                    (line - extreme).abs() < 2.0,
+                    "{joint} {leg}: {line} vs {extreme}"
+                );
+            } else {
+                assert!(
+                    (line - extreme).abs() > 10.0,
+                    "{joint} {leg}: {line} vs {extreme}"
+                );
+            }
+        }
+    }
+    assert!(
+        !html.contains("<script") && !html.contains("http://"),
+        "plots without script or external files"
+    );
 }

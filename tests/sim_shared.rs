@@ -57,7 +57,23 @@ fn every_shared_asset_simulates_without_a_panic_and_names_its_computed_links() {
             }
         }
         let s = d.settle.as_ref().unwrap();
-        assert!(s.trace.rows.len() > 1, "{}", path.display());
+        // Every simulated joint's drift recorded, bounded for the plots.
+        assert!(!s.drift.is_empty(), "{}", path.display());
+        for series in &s.drift {
+            assert!(
+                robot.joints.iter().any(|j| j.name == series.joint),
+                "{}",
+                series.joint
+            );
+            let p = series.series.points();
+            assert!(
+                p.len() > 1 && p.len() <= sim::series::Series::MAX_POINTS,
+                "{}: {} {}",
+                path.display(),
+                series.joint,
+                p.len()
+            );
+        }
         serde_json::to_string(&d).unwrap();
     }
     assert!(computed_total > 50, "{computed_total}");

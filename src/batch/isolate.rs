@@ -18,9 +18,8 @@
 
 use crate::pipeline::CheckOptions;
 use crate::report::AssetReport;
-use std::cell::{Cell, RefCell};
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Once};
+use std::sync::Arc;
 use std::time::Duration;
 
 /// The function that checks one asset (normally [`crate::pipeline::check_file`]).
@@ -57,50 +56,10 @@ pub fn inject(spec: &str, path: &Path) {
     }
 }
 
-thread_local! {
-    static QUIET: Cell<bool> = const { Cell::new(false) };
-    static WHERE: RefCell<Option<String>> = const { RefCell::new(None) };
-}
-
-fn install_hook() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        let previous = std::panic::take_hook();
-        std::panic::set_hook(Box::new(move |info| {
-            if QUIET.with(Cell::get) {
-                let at = info
-                    .location()
-                    .map(|l| format!("{}:{}", l.file(), l.line()));
-                WHERE.with(|w| *w.borrow_mut() = at);
-            } else {
-                previous(info);
-            }
-        }));
-    });
-}
-
 /// Runs `checker` on `path`, turning a panic into an error report.
 pub fn catching(checker: &Checker, path: &Path, options: &CheckOptions) -> AssetReport {
-    install_hook();
-    QUIET.with(|q| q.set(true));
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| checker(path, options)));
-    QUIET.with(|q| q.set(false));
-    match result {
-        Ok(r) => r,
-        Err(payload) => {
-            let msg = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "(no message)".to_string());
-            let at = WHERE.with(|w| w.borrow_mut().take());
-            let reason = match at {
-                Some(at) => format!("panic: {msg} at {at}"),
-                None => format!("panic: {msg}"),
-            };
-            AssetReport::error(path.to_path_buf(), reason)
-        }
-    }
+    crate::panic::quietly(|| checker(path, options))
+        .unwrap_or_else(|caught| AssetReport::error(path.to_path_buf(), caught.to_string()))
 }
 
 /// Checks one asset, catching panics and, with `timeout`, giving up waiting.

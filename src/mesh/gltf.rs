@@ -92,9 +92,7 @@ fn check_position_accessors(json: &gltf::json::Root, path: &Path) -> Result<(), 
 /// [`check_position_accessors`]); should another such gap exist, its panic is
 /// contained here and reported as an unreadable mesh rather than a crashed check.
 fn validate(json: gltf::json::Root, path: &Path) -> Result<gltf::Document, MeshError> {
-    let validated = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        gltf::Document::from_json(json)
-    }));
+    let validated = crate::panic::quietly(|| gltf::Document::from_json(json));
     match validated {
         Ok(Ok(document)) => Ok(document),
         Ok(Err(e)) => Err(MeshError::malformed(

@@ -175,6 +175,7 @@ th{background:#f0f0f0}th.sort{cursor:pointer;user-select:none}th.sort:after{cont
 .sev-error{color:#c62828;font-weight:600}.sev-warning{color:#b26a00;font-weight:600}.sev-info{color:#1565c0}
 .hint{color:#555}.muted{color:#777}.ok{color:#2e7d32}.bad{color:#c62828;font-weight:600}
 img.sheet{max-width:100%;border:1px solid #ccc;background:#e8e8e8;display:block;margin:6px 0}
+pre{overflow-x:auto}.plots{display:flex;flex-wrap:wrap;gap:8px}.plots svg{background:#fff;border:1px solid #e0e0e0}
 .legend span{display:inline-block;width:12px;height:12px;margin:0 4px 0 12px;vertical-align:middle;border:1px solid #999}
 "#;
 
@@ -439,6 +440,9 @@ Pictures: reference pose, states through the range, first contact in each direct
                 out.push_str("</table>\n");
             }
         }
+    }
+    if let Some(d) = &report.dynamics {
+        super::dynamics_plot::section(&mut out, d);
     }
     out.push_str("</body></html>\n");
     out

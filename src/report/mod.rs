@@ -2,8 +2,10 @@
 
 pub mod depth_plot;
 pub mod dynamics;
+pub mod dynamics_plot;
 pub mod html;
 pub mod json;
+pub mod plot;
 pub mod text;
 
 use crate::diagnostic::{Diagnostic, Severity};

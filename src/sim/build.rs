@@ -59,6 +59,8 @@ pub struct ColliderFit {
     /// when at least one was decomposed (VHACD).
     pub method: &'static str,
     pub decomposed_elements: usize,
+    /// Elements VHACD could not decompose (it panicked on them): they keep their hull.
+    pub decompose_failed: usize,
     /// Solid volume / collider volume over the link's closed elements (1 for convex
     /// parts; 0.5 means the simulator sees twice the volume); null when no element
     /// is closed.
@@ -224,7 +226,7 @@ pub fn build(
     for (bi, b) in bodies.iter().enumerate() {
         for &l in &b.links {
             let pose_in_body = carrier[l].unwrap().1;
-            let (mut count, mut elements, mut decomposed) = (0, 0, 0);
+            let (mut count, mut elements, mut decomposed, mut failed) = (0, 0, 0, 0);
             let (mut solid, mut closed_collider_volume) = (0.0, 0.0);
             let (mut excess, mut missed): (Option<f64>, Option<f64>) = (None, None);
             let mut decompose_seconds = 0.0;
@@ -251,6 +253,7 @@ pub fn build(
                 };
                 elements += 1;
                 decomposed += usize::from(fit.decomposed);
+                failed += usize::from(fit.decompose_failed);
                 decompose_seconds += fit.decompose_seconds;
                 if let Some(v) = fit.solid_volume {
                     solid += v;
@@ -283,6 +286,7 @@ pub fn build(
                         "convex-hull"
                     },
                     decomposed_elements: decomposed,
+                    decompose_failed: failed,
                     volume_ratio: (closed_collider_volume > 0.0)
                         .then(|| solid / closed_collider_volume),
                     excess,

@@ -71,6 +71,8 @@ pub struct ElementColliders {
     pub missed: Option<f64>,
     /// Seconds spent in the decomposition (0 when the hull was kept).
     pub decompose_seconds: f64,
+    /// VHACD panicked on the element, which kept its hull.
+    pub decompose_failed: bool,
 }
 
 /// The element's surface, for distances and (closed elements) inside tests.
@@ -117,6 +119,7 @@ pub fn fit(
         excess: hull_excess,
         missed: surface.as_ref().map(|_| 0.0),
         decompose_seconds: 0.0,
+        decompose_failed: false,
     };
     if convex_enough || !options.enabled || tris.len() < 4 || size <= 0.0 {
         return Some(keep_hull);
@@ -127,14 +130,16 @@ pub fn fit(
     let t0 = Instant::now();
     let parts = decompose(vertices, &tris, size, options);
     let decompose_seconds = t0.elapsed().as_secs_f64();
-    if parts.len() < 2 {
-        // One part is the hull again (or the decomposition failed): keep the hull,
-        // but say the time went.
+    let failed = parts.is_none();
+    let Some(parts) = parts.filter(|p| p.len() >= 2) else {
+        // One part is the hull again, or VHACD failed: keep the hull, but say the
+        // time went (and whether it failed).
         return Some(ElementColliders {
             decompose_seconds,
+            decompose_failed: failed,
             ..keep_hull
         });
-    }
+    };
     let mut shapes = Vec::new();
     let mut volume = 0.0;
     let mut excess = 0.0f64;
@@ -144,12 +149,6 @@ pub fn fit(
             excess = excess.max(surface.distance_outside(p));
         }
         shapes.push(shape.clone());
-    }
-    if shapes.len() < 2 {
-        return Some(ElementColliders {
-            decompose_seconds,
-            ..keep_hull
-        });
     }
     let compound = SharedShape::compound(
         shapes
@@ -179,19 +178,24 @@ pub fn fit(
         excess: Some(excess),
         missed: Some(missed),
         decompose_seconds,
+        decompose_failed: false,
     })
 }
+
+/// A convex part: its hull's vertices and triangles, and the collider.
+type Part = (Vec<Vec3>, Vec<[u32; 3]>, SharedShape);
 
 /// VHACD parts as hulls of the element's surface clipped to each part's voxels.
 /// parry's own `compute_exact_convex_hulls` unwraps its hull computation (a panic on
 /// a degenerate part) and its flat parts (a slab of a sheet) make no solid, so the
-/// clipped points are taken and hulled here by [`solid_hull`].
+/// clipped points are taken and hulled here by [`solid_hull`]. `None` when VHACD
+/// panicked.
 fn decompose(
     vertices: &[Vec3],
     tris: &[[u32; 3]],
     size: f64,
     options: &DecomposeOptions,
-) -> Vec<(Vec<Vec3>, Vec<[u32; 3]>, SharedShape)> {
+) -> Option<Vec<Part>> {
     let params = VHACDParameters {
         resolution: options.resolution,
         concavity: options.concavity,
@@ -203,15 +207,14 @@ fn decompose(
     };
     // parry asserts on inputs it cannot voxelise; none is expected after the checks
     // in `fit` (finite vertices, valid indices, a hull with volume), but a panic here
-    // must not take the whole report down: the element then keeps its hull.
-    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+    // must not take the whole report down, nor print to stderr: the element keeps its
+    // hull and `decompose_failed` says so.
+    let clouds = crate::panic::quietly(|| {
         let d = VHACD::decompose(&params, vertices, tris, true);
         d.compute_primitive_intersections(vertices, tris)
-    }));
-    let Ok(clouds) = run else {
-        return Vec::new();
-    };
-    clouds.iter().filter_map(|c| solid_hull(c, size)).collect()
+    })
+    .ok()?;
+    Some(clouds.iter().filter_map(|c| solid_hull(c, size)).collect())
 }
 
 /// The convex hull of `points` as a collider with volume. A flat set (a sheet, or a

@@ -3,7 +3,7 @@
 //!
 //! A folder per concept: [`mass`] (solids' mass properties), [`inertial`] (what each
 //! link gets), [`hold`] (static torques), [`build`] (the rapier multibody),
-//! [`settle`] and [`run`] (simulations), [`importers`] (what other simulators do with
+//! [`settle`], [`reach`] and [`run`] (simulations; [`series`] keeps their q(t) for plots), [`importers`] (what other simulators do with
 //! the file), [`rules`] (the D codes).
 
 pub mod build;
@@ -15,6 +15,7 @@ pub mod mass;
 pub mod reach;
 pub mod rules;
 pub mod run;
+pub mod series;
 pub mod settle;
 
 use crate::model::Asset;
@@ -89,6 +90,9 @@ pub struct Dynamics {
     pub reach: Vec<reach::Reach>,
     /// Why the reach test did not run when asked (the settle exploded).
     pub reach_skipped: Option<String>,
+    /// Each driven joint's q(t) during the reach test, for the HTML report.
+    #[serde(skip)]
+    pub reach_traces: Vec<reach::ReachTrace>,
     pub hold: Vec<hold::Hold>,
     pub mass_properties: Vec<inertial::LinkMass>,
     pub colliders: Vec<build::ColliderFit>,
@@ -148,11 +152,11 @@ pub fn simulate(
     });
     let t_settle = t0.elapsed() - t_build;
     let mut reach_skipped = None;
-    let reach = match (&options.reach, &settle) {
+    let (reach, reach_traces) = match (&options.reach, &settle) {
         (Some(_), Some(s)) if s.exploded => {
             // Driving joints in a model that flew apart measures nothing.
             reach_skipped = Some("the settle test exploded".to_string());
-            Vec::new()
+            Default::default()
         }
         (Some(r), Some(_)) => {
             let cx = reach::ReachContext {
@@ -167,9 +171,9 @@ pub fn simulate(
         }
         (Some(_), None) => {
             reach_skipped = Some("it runs in the settled model; the settle test was off".into());
-            Vec::new()
+            Default::default()
         }
-        (None, _) => Vec::new(),
+        (None, _) => Default::default(),
     };
     let t_reach = t0.elapsed() - t_build - t_settle;
     let mut mass_ratios = Vec::new();
@@ -203,6 +207,7 @@ pub fn simulate(
         settle,
         reach,
         reach_skipped,
+        reach_traces,
         hold,
         importers: importers::notes(&masses, &kin.roots),
         mass_properties: masses,

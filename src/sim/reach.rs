@@ -60,6 +60,28 @@ pub struct Reach {
     pub short_of_free: bool,
 }
 
+/// One driven joint's q(t) through its legs (to the lower limit and back, to the
+/// upper and back), for the HTML report's plots.
+#[derive(Clone, Debug)]
+pub struct ReachTrace {
+    pub joint: String,
+    pub rotational: bool,
+    /// The limits driven to.
+    pub limits: (f64, f64),
+    /// The sweep's free interval, when the sweep ran.
+    pub sweep_free: Option<[f64; 2]>,
+    pub series: super::series::Series,
+    /// Seconds since the joint's first leg began.
+    t: f64,
+}
+
+impl ReachTrace {
+    fn record(&mut self, dt: f64, q: f64) {
+        self.t += dt;
+        self.series.push(self.t, q);
+    }
+}
+
 /// What the reach test needs of the asset besides the model.
 pub struct ReachContext<'a> {
     pub kin: &'a Kinematics,
@@ -74,7 +96,12 @@ pub struct ReachContext<'a> {
 }
 
 /// Runs every leg; stops early (returning what it has) if the state goes non-finite.
-pub fn reach(model: &mut SimModel, cx: &ReachContext, options: &ReachOptions) -> Vec<Reach> {
+/// Also returns each driven joint's q(t).
+pub fn reach(
+    model: &mut SimModel,
+    cx: &ReachContext,
+    options: &ReachOptions,
+) -> (Vec<Reach>, Vec<ReachTrace>) {
     let legs: Vec<usize> = model
         .joints
         .iter()
@@ -83,6 +110,7 @@ pub fn reach(model: &mut SimModel, cx: &ReachContext, options: &ReachOptions) ->
         .map(|j| j.joint)
         .collect();
     let mut out = Vec::new();
+    let mut traces = Vec::new();
     for ji in legs {
         let j = model.joints[ji].as_ref().expect("listed above");
         let (name, rotational, reference) = (j.name.clone(), j.rotational, j.reference);
@@ -100,10 +128,22 @@ pub fn reach(model: &mut SimModel, cx: &ReachContext, options: &ReachOptions) ->
             .iter()
             .find(|(n, _)| *n == name)
             .map(|(_, f)| *f);
+        traces.push(ReachTrace {
+            joint: name.clone(),
+            rotational,
+            limits: (lo, hi),
+            sweep_free: free,
+            series: Default::default(),
+            t: 0.0,
+        });
+        let trace = traces.last_mut().expect("just pushed");
+        trace.series.push(0.0, model.joint_values()[ji]);
         for (direction, target) in [("lower", lo), ("upper", hi)] {
-            let there = drive(model, ji, target, velocity, tolerance, &moving, options, cx);
+            let there = drive(
+                model, ji, target, velocity, tolerance, &moving, options, cx, trace,
+            );
             let Some(there) = there else {
-                return out;
+                return (out, traces);
             };
             let contact = if there.time.is_none() {
                 // What it touched where it got farthest (a part pushed back by a
@@ -129,10 +169,10 @@ pub fn reach(model: &mut SimModel, cx: &ReachContext, options: &ReachOptions) ->
             };
             let pair = contact.filter(|_| stopped_by == Some(StoppedBy::Contact));
             let back = drive(
-                model, ji, reference, velocity, tolerance, &moving, options, cx,
+                model, ji, reference, velocity, tolerance, &moving, options, cx, trace,
             );
             let Some(back) = back else {
-                return out;
+                return (out, traces);
             };
             let sweep_free = free.map(|f| if direction == "lower" { f[0] } else { f[1] });
             // Short of the sweep's free bound (or of the limit, when that is nearer).
@@ -166,7 +206,7 @@ pub fn reach(model: &mut SimModel, cx: &ReachContext, options: &ReachOptions) ->
         // Hold the joint at its reference again for the next one.
         model.set_motor(ji, Some(reference), cx.motor_hz, cx.motor_damping_ratio);
     }
-    out
+    (out, traces)
 }
 
 struct Leg {
@@ -184,7 +224,8 @@ struct Leg {
 /// Drives joint `ji` to `goal` for at most the leg's time: the motor's target moves
 /// toward it at the declared velocity (at once without one). Ends early once the
 /// joint is within `tolerance` and at rest, or has stood still for 0.1 s after the
-/// target arrived (stuck). `None` on a non-finite state.
+/// target arrived (stuck). `None` on a non-finite state. Each step's value goes to
+/// `trace`.
 #[allow(clippy::too_many_arguments)]
 fn drive(
     model: &mut SimModel,
@@ -195,6 +236,7 @@ fn drive(
     moving: &[usize],
     options: &ReachOptions,
     cx: &ReachContext,
+    trace: &mut ReachTrace,
 ) -> Option<Leg> {
     let dt = model.world.integration_parameters.dt as f64;
     let steps = (options.seconds / dt).round().max(1.0) as usize;
@@ -222,6 +264,7 @@ fn drive(
         if !q.is_finite() {
             return None;
         }
+        trace.record(dt, q);
         if (q - farthest) * (goal - start) > 0.0 {
             farthest = q;
             // Cheap beside the step: one pass over the narrow phase's pairs.
@@ -271,38 +314,11 @@ fn moving_bodies(model: &SimModel, kin: &Kinematics, child: usize) -> Vec<usize>
 
 /// The deepest pair touching (within 1 mm) between a moving body and one that is not.
 fn touching(model: &SimModel, moving: &[usize]) -> Option<[String; 2]> {
-    let mut best: Option<(f64, [String; 2])> = None;
-    for pair in model.world.narrow_phase.contact_pairs() {
-        let (Some(&b1), Some(&b2)) = (
-            model.collider_body.get(&pair.collider1),
-            model.collider_body.get(&pair.collider2),
-        ) else {
-            continue;
-        };
-        if moving.contains(&b1) == moving.contains(&b2) {
-            continue;
-        }
-        let Some((_, c)) = pair.find_deepest_contact() else {
-            continue;
-        };
-        let depth = -(c.dist as f64);
-        if depth < -1e-3 {
-            continue;
-        }
-        let (Some(&l1), Some(&l2)) = (
-            model.collider_link.get(&pair.collider1),
-            model.collider_link.get(&pair.collider2),
-        ) else {
-            continue;
-        };
-        if best.as_ref().is_none_or(|(d, _)| depth > *d) {
-            best = Some((
-                depth,
-                [model.link_names[l1].clone(), model.link_names[l2].clone()],
-            ));
-        }
-    }
-    best.map(|(_, p)| p)
+    let across = |a, b| moving.contains(&a) != moving.contains(&b);
+    super::settle::contact_pairs(model, -1e-3, across)
+        .into_iter()
+        .next()
+        .map(|p| p.links)
 }
 
 /// Gravity's static load on joint `ji` with it at `q` and every other joint where it

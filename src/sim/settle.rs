@@ -99,9 +99,19 @@ pub struct Settle {
     pub peak_contacts: Vec<RestPair>,
     /// Simulated seconds per wall-clock second.
     pub realtime_factor: f64,
-    /// q(t) of every simulated joint, for the HTML plot.
+    /// Per simulated joint, its drift q(t) − q(0), for the HTML report's plots.
     #[serde(skip)]
-    pub trace: super::run::Trace,
+    pub drift: Vec<DriftSeries>,
+}
+
+/// One joint's drift during the settle.
+#[derive(Clone, Debug)]
+pub struct DriftSeries {
+    pub joint: String,
+    pub rotational: bool,
+    /// Its drift allowance (rad or m).
+    pub allowance: f64,
+    pub series: super::series::Series,
 }
 
 /// Penetrating collider pairs in the narrow phase, deepest first, one per link pair.
@@ -109,25 +119,30 @@ pub struct Settle {
 /// they are the start pose's. (Running the collision pipeline on its own before the
 /// first step consumes rapier's change tracking and leaves the bodies unsimulated.)
 pub fn rest_pairs(model: &SimModel, depth_floor: f64) -> Vec<RestPair> {
-    contact_pairs(model, depth_floor, None)
+    contact_pairs(model, depth_floor, |_, _| true)
 }
 
-/// Contact pairs deeper than `depth_floor`, one per link pair, deepest first; only
-/// those touching body `body` when given.
-fn contact_pairs(model: &SimModel, depth_floor: f64, body: Option<usize>) -> Vec<RestPair> {
+/// Contact pairs deeper than `depth_floor` (negative: a gap within rapier's contact
+/// prediction), one per link pair, deepest first; only those between bodies (by
+/// index) that `between` accepts.
+pub(super) fn contact_pairs(
+    model: &SimModel,
+    depth_floor: f64,
+    between: impl Fn(usize, usize) -> bool,
+) -> Vec<RestPair> {
     let mut best: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
     for pair in model.world.narrow_phase.contact_pairs() {
-        let (Some(&a), Some(&b)) = (
-            model.collider_link.get(&pair.collider1),
-            model.collider_link.get(&pair.collider2),
+        let (c1, c2) = (pair.collider1, pair.collider2);
+        let (Some(&a), Some(&b), Some(&b1), Some(&b2)) = (
+            model.collider_link.get(&c1),
+            model.collider_link.get(&c2),
+            model.collider_body.get(&c1),
+            model.collider_body.get(&c2),
         ) else {
             continue;
         };
-        if let Some(body) = body {
-            let on = |c| model.collider_body.get(&c) == Some(&body);
-            if !on(pair.collider1) && !on(pair.collider2) {
-                continue;
-            }
+        if !between(b1, b2) {
+            continue;
         }
         let Some((_, c)) = pair.find_deepest_contact() else {
             continue;
@@ -170,8 +185,6 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
     let steps = (options.duration * options.rate).round().max(1.0) as usize;
     let start = model.joint_values();
     let e0 = model.energy();
-    let mut trace = super::run::Trace::new(model);
-    trace.push(0.0, &start);
     let (mut peak_lin, mut peak_ang, mut peak_link) = (0.0f64, 0.0f64, None);
     let mut drift = Drift {
         joint: None,
@@ -192,6 +205,21 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
             })
         })
         .collect();
+    let mut series: Vec<DriftSeries> = model
+        .joints
+        .iter()
+        .flatten()
+        .map(|j| DriftSeries {
+            joint: j.name.clone(),
+            rotational: j.rotational,
+            allowance: allowance[j.joint],
+            series: Default::default(),
+        })
+        .collect();
+    let simulated: Vec<usize> = model.joints.iter().flatten().map(|j| j.joint).collect();
+    for s in &mut series {
+        s.series.push(0.0, 0.0);
+    }
     let mut drift_allowance = allowance.iter().copied().fold(f64::INFINITY, f64::min);
     let mut worst = 0.0f64;
     let mut energy_growth = 0.0f64;
@@ -223,7 +251,7 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
             peak_ang = peak_ang.max(w);
         }
         if let Some(bi) = new_peak {
-            peak_contacts = contact_pairs(model, f64::NEG_INFINITY, Some(bi));
+            peak_contacts = contact_pairs(model, f64::NEG_INFINITY, |a, b| a == bi || b == bi);
         }
         let q = model.joint_values();
         for (ji, (now, then)) in q.iter().zip(&start).enumerate() {
@@ -245,7 +273,9 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
         } else {
             non_finite = true;
         }
-        trace.push(step as f64 * dt, &q);
+        for (s, &ji) in series.iter_mut().zip(&simulated) {
+            s.series.push(step as f64 * dt, q[ji] - start[ji]);
+        }
         if non_finite {
             break;
         }
@@ -280,6 +310,6 @@ pub fn settle(model: &mut SimModel, options: &SettleOptions) -> Settle {
         } else {
             f64::INFINITY
         },
-        trace,
+        drift: series,
     }
 }

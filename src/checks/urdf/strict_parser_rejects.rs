@@ -23,7 +23,7 @@ pub fn run(asset: &Asset, out: &mut Sink) {
         return; // strict_parser_skipped reports it
     }
     let text = asset.source.text.clone();
-    let verdict = std::panic::catch_unwind(move || {
+    let verdict = crate::panic::quietly(move || {
         urdf_rs::read_from_string(&text)
             .map(|_| ())
             .map_err(|e| e.to_string())
