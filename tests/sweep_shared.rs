@@ -109,6 +109,122 @@ fn every_shared_asset_sweeps_without_error() {
     }
 }
 
+fn depth_options() -> SweepOptions {
+    SweepOptions {
+        depth: true,
+        ..Default::default()
+    }
+}
+
+/// Under `--depth`, open-shell rest pairs are measured by how far points cross
+/// each other's sheets instead of being left out: no C008 on any shared asset,
+/// every rest pair has a measure, and every depth reported is a finite number
+/// at a finite point.
+#[test]
+fn under_depth_every_rest_pair_on_every_shared_asset_is_measured() {
+    let Some(root) = common::shared_assets() else {
+        return;
+    };
+    let files = urdfs(&root);
+    let reports: Vec<AssetReport> = std::thread::scope(|s| {
+        let (a, b): (Vec<_>, Vec<_>) = files.iter().enumerate().partition(|(i, _)| i % 2 == 0);
+        let run = |v: Vec<(usize, &PathBuf)>| {
+            v.into_iter()
+                .map(|(_, f)| sweep_with(f, depth_options()))
+                .collect::<Vec<_>>()
+        };
+        let (ha, hb) = (s.spawn(move || run(a)), s.spawn(move || run(b)));
+        let mut v = ha.join().unwrap();
+        v.extend(hb.join().unwrap());
+        v
+    });
+    for r in &reports {
+        let name = r.asset.display();
+        assert!(
+            r.diagnostics.iter().all(|d| d.code != "C008"),
+            "{name}: {:?}",
+            r.diagnostics
+        );
+        let sweep = r
+            .sweep
+            .as_ref()
+            .unwrap_or_else(|| panic!("{name}: no sweep"));
+        for rc in &sweep.rest_contacts {
+            assert!(
+                (rc.tracked && rc.measure != "none") || rc.contained,
+                "{name}: rest pair {:?} not measured ({})",
+                rc.links,
+                rc.measure
+            );
+        }
+        for s in &sweep.sweeps {
+            // Every contact before a limit has its depth (mimic followers, swept
+            // with their leaders, have no sweep of their own).
+            let before_limit = [s.status.upper, s.status.lower]
+                .iter()
+                .any(|st| matches!(st, Status::LimitPastContact | Status::BlockedAtReference));
+            let Some(pen) = &s.penetration else {
+                assert!(!before_limit, "{name}: {} has no depth: {s:?}", s.joint);
+                continue;
+            };
+            for p in [&pen.upper, &pen.lower] {
+                assert!(
+                    p.max_depth.is_finite() && p.max_depth >= 0.0,
+                    "{name}: {p:?}"
+                );
+                assert!(p.point.is_none_or(|x| x.iter().all(|c| c.is_finite())));
+                assert_eq!(p.point.is_some(), p.max_depth > 0.0, "{name}: {p:?}");
+            }
+        }
+    }
+}
+
+/// The shared refrigerator's doors hang on hinge axes that lie inside the body:
+/// `joint_0` at x = 0.324, z = 0.217 in the body's frame, 2.6 cm in from the
+/// side wall (x = 0.35) and 2.5 cm behind the front (z = 0.242). The door's
+/// hinge-side edge, 3 cm from the axis, swings on a 4 cm circle that runs behind
+/// the front and, from about 1.6 rad on, through the side wall: sections at
+/// y = −0.3 show the door lying along the wall at 1.6 rad and 3 cm inside it at
+/// 2.3 rad. python-fcl, which ignores pairs touching at rest, only sees the
+/// handle meeting the body at 2.489 rad, and the default sweep agrees (the door
+/// and body touch at rest). Under `--depth` the door passes through: deeper than
+/// the graze depth before fcl's contact, and deepest in the body's front corner
+/// beside the hinge.
+#[test]
+fn the_refrigerator_door_swings_its_hinge_edge_through_the_body_corner() {
+    let Some(root) = common::shared_assets() else {
+        return;
+    };
+    let path = root.join("kitchen-models/12036_refrigerator/mobility.urdf");
+    let r = sweep_with(&path, depth_options());
+    let s = joint(&r, "joint_0");
+    assert_eq!(
+        s.contact_class.as_ref().unwrap().upper,
+        articheck::sweep::ContactClass::PassesThrough,
+        "{s:?}"
+    );
+    let pen = &s.penetration.as_ref().unwrap().upper;
+    assert!(pen.q_beyond_graze.is_some_and(|q| q < 2.489), "{pen:?}");
+    assert_eq!(pen.links.as_ref().unwrap()[1], "link_2", "{pen:?}");
+    // The body hangs from the root by joint_2 (rpy π/2, 0, −π/2): a point (x, y, z)
+    // of the asset is (−y, z, −x) in the body's frame.
+    let [x, y, _] = pen.point.unwrap();
+    let (xb, zb) = (-y, -x);
+    assert!(
+        (xb - 0.35).abs() < 0.06 && zb < 0.242,
+        "deepest at {:?} (body x {xb}, z {zb})",
+        pen.point
+    );
+    // Opening is free of any stop the default sweep can see before the handle's.
+    let default = sweep(&path);
+    let fc = joint(&default, "joint_0")
+        .first_contact
+        .upper
+        .as_ref()
+        .unwrap();
+    assert!((fc.q - 2.489).abs() < 0.01, "{fc:?}");
+}
+
 /// The same PartNet dishwasher with two joint conventions: kitchen-models (door
 /// origin rpy −π/2, limits [0, π/2]) and GenSim2 (no rpy, limits [−π/2, 0]).
 /// The physical stops must agree: the free intervals map onto each other by

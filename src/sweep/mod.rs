@@ -100,6 +100,9 @@ pub struct Penetration {
     pub q_at_max: Option<f64>,
     /// `[moving link, other link]` at the deepest point.
     pub links: Option<[String; 2]>,
+    /// The deepest point at `q_at_max`, in the asset's frame (the reference
+    /// frame of the root, as contact points are).
+    pub point: Option<[f64; 3]>,
     /// Excess depth at the declared limit.
     pub depth_at_limit: f64,
     /// Largest excess depth searched past the declared limit.
@@ -981,7 +984,7 @@ impl JointContext<'_> {
         sheets: &[usize],
         extra: Option<&(depth::SheetPair, f64, f64)>,
         reach: f64,
-    ) -> (f64, Option<(usize, usize)>) {
+    ) -> (f64, Option<(usize, usize, glam::DVec3)>) {
         let mut qs = self.reference.to_vec();
         qs[ji] = q;
         self.world.pose_links(&qs);
@@ -992,7 +995,7 @@ impl JointContext<'_> {
                 && d.excess > best.0
             {
                 let sp = &self.world.sheet_pairs[k];
-                best = (d.excess, Some((sp.a, sp.b)));
+                best = (d.excess, Some((sp.a, sp.b, d.at)));
             }
         }
         if let Some((sp, from, dir)) = extra
@@ -1000,7 +1003,7 @@ impl JointContext<'_> {
             && let Some(d) = self.world.loose_sheet_depth(sp, tol, reach)
             && d.excess > best.0
         {
-            best = (d.excess, Some((sp.a, sp.b)));
+            best = (d.excess, Some((sp.a, sp.b, d.at)));
         }
         best
     }
@@ -1074,7 +1077,8 @@ impl JointContext<'_> {
             } else if depth > out.max_depth {
                 out.max_depth = depth;
                 out.q_at_max = Some(q);
-                out.links = pair.map(|(x, y)| {
+                out.point = pair.map(|(.., at)| (at / scale).to_array());
+                out.links = pair.map(|(x, y, _)| {
                     let moving = self.kin.moving_links(ji);
                     let (m, o) = if moving.contains(&x) { (x, y) } else { (y, x) };
                     [
