@@ -1,6 +1,8 @@
 //! Every analytic sweep scenario against its truth.json: first contacts within
 //! 1e-4 rad (or 1e-5 of the asset's diagonal for prismatic joints), the right
-//! statuses, the expected diagnostics and none of the forbidden ones.
+//! statuses, the expected diagnostics and none of the forbidden ones. Truths
+//! that ask for `--depth` (`options.depth`, the open-shell family) are checked
+//! with it, and also on their depths, classes and rest pairs.
 
 use articheck::pipeline::{CheckOptions, check_file};
 use articheck::sweep::{CLASSIFY_SLACK, SweepOptions};
@@ -32,6 +34,7 @@ fn check_scenario(
         sweep: Some(SweepOptions {
             tolerance: tolerance_fraction.map(|_| tolerance),
             step: step_fraction.map(|f| f * tolerance),
+            depth: truth["options"]["depth"].as_bool().unwrap_or(false),
             ..SweepOptions::default()
         }),
         ..Default::default()
@@ -120,7 +123,79 @@ fn check_scenario(
                     ));
                 }
             }
+            if let Some(want) = expect.get("depth").and_then(|d| d.get(dir)) {
+                problems.extend(check_depth(
+                    &format!("{name}/{joint}/{dir}"),
+                    s,
+                    dir,
+                    want,
+                    sweep.sweep_setup.tolerance,
+                ));
+            }
         }
+    }
+    for pair in truth["rest_pairs"].as_array().into_iter().flatten() {
+        let want: Vec<&str> = pair["links"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| l.as_str().unwrap())
+            .collect();
+        let found = sweep.rest_contacts.iter().find(|r| {
+            (r.links[0] == want[0] && r.links[1] == want[1])
+                || (r.links[0] == want[1] && r.links[1] == want[0])
+        });
+        match found {
+            None => problems.push(format!("{name}: {want:?} is not a rest pair")),
+            // Measured by one means or another; which one is the sweep's choice.
+            Some(r) if r.measure == "none" || !r.tracked => problems.push(format!(
+                "{name}: rest pair {want:?} is not measured ({}, tracked {})",
+                r.measure, r.tracked
+            )),
+            Some(_) => {}
+        }
+    }
+    problems
+}
+
+/// A direction's depth against its closed form: `max_depth` and `depth_at_limit` within
+/// the tolerance (the depth below which contact is touching), `q_at_max` within 1e-4
+/// rad (null: no depth before the limit), and the class.
+fn check_depth(
+    at: &str,
+    s: &articheck::sweep::JointSweep,
+    dir: &str,
+    want: &Value,
+    tolerance: f64,
+) -> Vec<String> {
+    let mut problems = Vec::new();
+    let (Some(pen), Some(class)) = (&s.penetration, &s.contact_class) else {
+        return vec![format!("{at}: no depth measured")];
+    };
+    let (pen, class) = match dir {
+        "upper" => (&pen.upper, class.upper),
+        _ => (&pen.lower, class.lower),
+    };
+    let got_class = serde_json::to_value(class).unwrap();
+    if want["class"] != got_class {
+        problems.push(format!(
+            "{at}: class {got_class}, expected {}",
+            want["class"]
+        ));
+    }
+    for (field, got) in [
+        ("max_depth", pen.max_depth),
+        ("depth_at_limit", pen.depth_at_limit),
+    ] {
+        let w = want[field].as_f64().unwrap();
+        if (got - w).abs() > tolerance {
+            problems.push(format!("{at}: {field} {got}, expected {w} ± {tolerance:e}"));
+        }
+    }
+    match (want["q_at_max"].as_f64(), pen.q_at_max) {
+        (None, None) => {}
+        (Some(w), Some(q)) if (w - q).abs() <= 1e-4 => {}
+        (w, q) => problems.push(format!("{at}: q_at_max {q:?}, expected {w:?}")),
     }
     problems
 }
@@ -159,6 +234,182 @@ fn every_analytic_scenario_matches_its_truth_at_a_tolerance_of_1e_5_diagonal() {
 #[test]
 fn every_analytic_scenario_matches_its_truth_with_an_eight_times_finer_step() {
     all_scenarios_match(Some(0.25), None);
+}
+
+/// Problems of the open-shell scenario `dir` (`articheck gen open_shells`) against its truth,
+/// at the tolerance `tolerance_fraction` of the diagonal (`None`: the default).
+fn open_shell(dir: &str, tolerance_fraction: Option<f64>) -> Vec<String> {
+    let tmp = tempfile::tempdir().unwrap();
+    let urdfs = articheck::scenario::generate("open_shells", tmp.path(), 0).unwrap();
+    let urdf = urdfs
+        .iter()
+        .find(|u| u.parent().unwrap().ends_with(dir))
+        .unwrap_or_else(|| panic!("no scenario {dir} in {urdfs:?}"));
+    check_scenario(urdf, None, tolerance_fraction)
+}
+
+/// Every open-shell scenario, at the default tolerance and at 1e-5 of the diagonal.
+const OPEN_SHELLS: [&str; 6] = [
+    "sheet_door_into_sheet_frame",
+    "sheet_door_resting_on_sheet_frame",
+    "sheet_hinge_offset_graze",
+    "sheet_hinge_offset_through",
+    "bucket_handle_through_rim",
+    "bucket_handle_clears_wall",
+];
+
+/// Depths the sweep is known to get wrong, each pinned by an ignored test below: every
+/// other line of those scenarios' truths (first contacts, statuses, classes, codes, rest
+/// pairs) still holds, and is checked here.
+const KNOWN_DEPTH_DEFECTS: [&str; 3] = [
+    "sheet_door_into_sheet_frame/door_hinge/lower: max_depth",
+    "sheet_door_resting_on_sheet_frame/door_hinge/lower: max_depth",
+    "sheet_hinge_offset_through/hinge/upper: max_depth",
+];
+
+fn known_defect(problem: &str) -> bool {
+    KNOWN_DEPTH_DEFECTS.iter().any(|k| {
+        let (at, field) = k.split_once(": ").unwrap();
+        problem.starts_with(at)
+            && [field, "depth_at_limit", "q_at_max"]
+                .iter()
+                .any(|f| problem[at.len()..].starts_with(&format!(": {f} ")))
+    })
+}
+
+fn open_shells_match(tolerance_fraction: Option<f64>) {
+    let problems: Vec<String> = OPEN_SHELLS
+        .iter()
+        .flat_map(|d| open_shell(d, tolerance_fraction))
+        .filter(|p| !known_defect(p))
+        .collect();
+    assert!(
+        problems.is_empty(),
+        "{} problem(s):\n{}",
+        problems.len(),
+        problems.join("\n")
+    );
+}
+
+/// The open-shell family under `--depth`: a single-sheet door closing into a frame of
+/// single sheets, a door resting on its frame at distance 0, a hinge offset on sheets
+/// (graze and pass-through), and a bucket handle through its rim or clear of its wall.
+/// Closed forms in `src/scenario/open_shells.rs`, values in each truth.json.
+#[test]
+fn every_open_shell_scenario_matches_its_truth_under_depth() {
+    open_shells_match(None);
+}
+
+/// The same at a tolerance of 1e-5 of the diagonal: the door resting on its frame stays a
+/// measured rest pair, and no depth moves by more than that tolerance.
+#[test]
+fn every_open_shell_scenario_matches_its_truth_under_depth_at_a_tolerance_of_1e_5_diagonal() {
+    open_shells_match(Some(1e-5));
+}
+
+fn assert_whole_truth(dir: &str) {
+    let problems: Vec<String> = [None, Some(1e-5)]
+        .into_iter()
+        .flat_map(|t| open_shell(dir, t))
+        .collect();
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+/// Closing inward by Θ = 0.3 rad, the single-sheet door's plane has swept past the
+/// carcass's front edge at (W, g) = (0.6, 0.02) m: that edge lies ρ sin(Θ − atan(g/W)),
+/// ρ = √(W² + g²), = 0.1582 m behind it, and the sweep reads 0.1464 (at both tolerances).
+/// The depth is measured with sides taken just before the first contact, when that edge
+/// touches the door; a point resting on a face takes its part's side only when both
+/// parts' centroids lie off the face's plane, and this door is flat in its own plane, so
+/// the edge is dropped and the row of samples behind it (1.2 cm back) is the deepest.
+/// Giving the door any bulk off its plane (a 4 × 20 cm handle quad 4 cm in front) makes
+/// the sweep read 0.1582054, the closed form.
+#[test]
+#[ignore = "src/sweep/depth.rs: a point resting on a face of a part that is flat in that face's plane gets no side, so the carcass edge the door touches at first contact is never measured (0.1464 read, 0.1582 closed form)"]
+fn a_single_sheet_door_closed_into_its_sheet_frame_is_as_deep_as_the_frame_edge_behind_it() {
+    assert_whole_truth("sheet_door_into_sheet_frame");
+}
+
+/// The door resting at distance 0 on the carcass's front edges, closed inward by Θ = 0.3:
+/// the right sheet's front edge (x = W = 0.6 m), which it rests on, is W sin Θ = 0.1773 m
+/// behind the door's plane; the sweep reads 0.1646 (0.1655 at 1e-5). The pair is
+/// measured by erosion, so its first contact comes once the edge is a tolerance through,
+/// and the depth takes its sides just before that contact: the edge is then a hair more
+/// than the tolerance (0.974 mm against 0.945 mm) on the far side, counts as having
+/// always been there, and the sample row 1.3 cm behind it is the deepest. Sides from the
+/// reference pose, as for open-shell rest pairs measured by depth, would see it cross.
+#[test]
+#[ignore = "src/sweep/mod.rs penetration(): a rest pair measured by erosion takes its depth sides just before its first contact, when the edges it rests on are already a tolerance through (0.1646 read, W sin Θ = 0.1773 closed form)"]
+fn a_door_resting_on_its_sheet_frame_closed_inward_is_as_deep_as_the_edge_it_rested_on() {
+    assert_whole_truth("sheet_door_resting_on_sheet_frame");
+}
+
+/// The 4 cm offset hinge on sheets folded to π/2: the door lies in the plane x = −e,
+/// parallel to the wall and e = 4 cm behind it over the wall's extent, so both measures
+/// give e there. The sweep reads 0 at the limit and 0.0380 at its deepest (q = 1.522):
+/// faces are looked for 2·graze + tolerance (2.6 cm) past each point and farther only
+/// once a depth of half that is found, and at π/2 every crossing point is 4 cm past.
+#[test]
+#[ignore = "src/sweep/mod.rs penetration(): a depth farther than the first reach (2·graze + tolerance) at every point reads 0; the reach widens only after a depth of half of it was found (0 at the limit, closed form e = 0.04)"]
+fn a_sheet_door_hinged_4_cm_behind_the_wall_is_4_cm_deep_folded_to_the_wall() {
+    assert_whole_truth("sheet_hinge_offset_through");
+}
+
+/// The flat-sheet door of the refrigerator case without a handle: both defects above at
+/// once (W sin Θ = 0.1773 closed form, 0.1455 read).
+#[test]
+#[ignore = "as the two tests above: a flat door gives resting points no side, and the erosion-measured rest pair takes its depth sides at its first contact (0.1455 read, 0.1773 closed form)"]
+fn a_flat_sheet_door_resting_on_its_frame_closed_inward_is_as_deep_as_the_edge_it_rested_on() {
+    let (spec, truth) = articheck::scenario::open_shells::flat_sheet_door_resting_on_sheet_frame();
+    let tmp = tempfile::tempdir().unwrap();
+    let urdf = spec.write(tmp.path(), &truth).unwrap();
+    let problems: Vec<String> = [None, Some(1e-5)]
+        .into_iter()
+        .flat_map(|t| check_scenario(&urdf, None, t))
+        .collect();
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+/// The 4 cm offset sheet hinge: at θ the wall's points just in front of the door's hinge
+/// edge are e·tan(θ/2) behind the door's plane (and the edge itself e(1 − cos θ) into the
+/// wall), so a sweep that finds every point deeper than a tolerance reports the contact
+/// by 2·atan(2·tol/e) (0.078 rad at the default tolerance, leaving a tolerance for the
+/// sampling). It reports it at 0.334 rad, when the wall is already e·tan(0.167) = 6.7 mm
+/// (8.6 tolerances) behind the door: the points are sampled 1 to 4 cm apart, not the
+/// step (1.6 mm) apart, because each side is capped at 1024 points.
+#[test]
+#[ignore = "src/sweep/depth.rs sample_points(): MAX_POINTS spaces the samples of a large sheet centimetres apart, wider than the step, so a sheet rest pair's first contact comes 8.6 tolerances deep (0.334 rad, closed form at most 0.078)"]
+fn a_sheet_door_hinged_behind_the_wall_touches_it_once_it_is_a_tolerance_deep() {
+    let tmp = tempfile::tempdir().unwrap();
+    let urdfs = articheck::scenario::generate("open_shells", tmp.path(), 0).unwrap();
+    let urdf = urdfs
+        .iter()
+        .find(|u| u.parent().unwrap().ends_with("sheet_hinge_offset_through"))
+        .unwrap();
+    let options = CheckOptions {
+        sweep: Some(SweepOptions {
+            depth: true,
+            ..Default::default()
+        }),
+        ..Default::default()
+    };
+    let report = check_file(urdf, &options);
+    let sweep = report.sweep.as_ref().unwrap();
+    let tol = sweep.sweep_setup.tolerance;
+    let truth: Value = serde_json::from_str(
+        &std::fs::read_to_string(urdf.parent().unwrap().join("truth.json")).unwrap(),
+    )
+    .unwrap();
+    // The offset is the closed-form depth at the limit.
+    let e = truth["joints"]["hinge"]["depth"]["upper"]["max_depth"]
+        .as_f64()
+        .unwrap();
+    let first = sweep.sweeps[0].first_contact.upper.as_ref().unwrap().q;
+    let bound = 2.0 * (2.0 * tol / e).atan();
+    assert!(
+        first <= bound,
+        "first contact {first}, closed form at most {bound}"
+    );
 }
 
 /// A door resting flush against a wall, its hinge axis `e` outside its edge (inside the wall):

@@ -17,7 +17,7 @@ fn v(x: f64, y: f64, z: f64) -> DVec3 {
     DVec3::new(x, y, z)
 }
 
-fn truth(
+pub(super) fn truth(
     kind: &str,
     scale: f64,
     diagonal: f64,
@@ -36,7 +36,7 @@ fn truth(
     })
 }
 
-fn contact(
+pub(super) fn contact(
     upper: Value,
     lower: Value,
     status_upper: Value,

@@ -7,6 +7,7 @@ pub mod contact;
 pub mod dynamics;
 pub mod hinged;
 pub mod mechanisms;
+pub mod open_shells;
 pub mod scale;
 
 use std::path::{Path, PathBuf};
@@ -36,6 +37,10 @@ pub static KINDS: &[Kind] = &[
     Kind {
         name: "dynamics",
         summary: "pendulum, incline, two-link arm, mass-property solids, open shell, overlapping pair (simulate)",
+    },
+    Kind {
+        name: "open_shells",
+        summary: "single-sheet doors, a door resting on its frame, offset hinges and bucket handles with closed-form depths (truth under --depth)",
     },
     Kind {
         name: "all",
@@ -87,6 +92,13 @@ pub fn generate_sized(
             }
             Ok(v)
         }
+        "open_shells" => {
+            let mut v = Vec::new();
+            for (dir, scenario) in open_shells::all() {
+                v.extend(one(scenario, dir)?);
+            }
+            Ok(v)
+        }
         "broken" => broken::write_all(&out.join("broken")).map_err(io),
         "chain" | "star" => scale::write(kind, scale_links, out).map(|p| vec![p]),
         "hinged" => hinged::write_all(out, seed).map_err(io),
@@ -98,6 +110,7 @@ pub fn generate_sized(
                     "cabinet_door",
                     "cabinet_drawer",
                     "sweep",
+                    "open_shells",
                     "broken",
                     "hinged",
                 ]
