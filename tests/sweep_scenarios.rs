@@ -204,10 +204,15 @@ fn all_scenarios_match(step_fraction: Option<f64>, tolerance_fraction: Option<f6
     let dir = tempfile::tempdir().unwrap();
     let urdfs = articheck::scenario::generate("defaults", dir.path(), 0).unwrap();
     assert!(urdfs.len() >= 15, "{urdfs:?}");
-    let problems: Vec<String> = urdfs
-        .iter()
-        .flat_map(|u| check_scenario(u, step_fraction, tolerance_fraction))
-        .collect();
+    assert_no_problems(
+        urdfs
+            .iter()
+            .flat_map(|u| check_scenario(u, step_fraction, tolerance_fraction))
+            .collect(),
+    );
+}
+
+fn assert_no_problems(problems: Vec<String>) {
     assert!(
         problems.is_empty(),
         "{} problem(s):\n{}",
@@ -240,12 +245,16 @@ fn every_analytic_scenario_matches_its_truth_with_an_eight_times_finer_step() {
 /// at the tolerance `tolerance_fraction` of the diagonal (`None`: the default).
 fn open_shell(dir: &str, tolerance_fraction: Option<f64>) -> Vec<String> {
     let tmp = tempfile::tempdir().unwrap();
-    let urdfs = articheck::scenario::generate("open_shells", tmp.path(), 0).unwrap();
-    let urdf = urdfs
-        .iter()
+    check_scenario(&open_shell_urdf(tmp.path(), dir), None, tolerance_fraction)
+}
+
+/// Writes the open-shell family under `root` and returns scenario `dir`'s URDF.
+fn open_shell_urdf(root: &Path, dir: &str) -> std::path::PathBuf {
+    let urdfs = articheck::scenario::generate("open_shells", root, 0).unwrap();
+    urdfs
+        .into_iter()
         .find(|u| u.parent().unwrap().ends_with(dir))
-        .unwrap_or_else(|| panic!("no scenario {dir} in {urdfs:?}"));
-    check_scenario(urdf, None, tolerance_fraction)
+        .unwrap_or_else(|| panic!("no scenario {dir}"))
 }
 
 /// Every open-shell scenario, at the default tolerance and at 1e-5 of the diagonal.
@@ -278,16 +287,12 @@ fn known_defect(problem: &str) -> bool {
 }
 
 fn open_shells_match(tolerance_fraction: Option<f64>) {
-    let problems: Vec<String> = OPEN_SHELLS
-        .iter()
-        .flat_map(|d| open_shell(d, tolerance_fraction))
-        .filter(|p| !known_defect(p))
-        .collect();
-    assert!(
-        problems.is_empty(),
-        "{} problem(s):\n{}",
-        problems.len(),
-        problems.join("\n")
+    assert_no_problems(
+        OPEN_SHELLS
+            .iter()
+            .flat_map(|d| open_shell(d, tolerance_fraction))
+            .filter(|p| !known_defect(p))
+            .collect(),
     );
 }
 
@@ -308,11 +313,12 @@ fn every_open_shell_scenario_matches_its_truth_under_depth_at_a_tolerance_of_1e_
 }
 
 fn assert_whole_truth(dir: &str) {
-    let problems: Vec<String> = [None, Some(1e-5)]
-        .into_iter()
-        .flat_map(|t| open_shell(dir, t))
-        .collect();
-    assert!(problems.is_empty(), "{}", problems.join("\n"));
+    assert_no_problems(
+        [None, Some(1e-5)]
+            .into_iter()
+            .flat_map(|t| open_shell(dir, t))
+            .collect(),
+    );
 }
 
 /// Closing inward by Θ = 0.3 rad, the single-sheet door's plane has swept past the
@@ -363,11 +369,12 @@ fn a_flat_sheet_door_resting_on_its_frame_closed_inward_is_as_deep_as_the_edge_i
     let (spec, truth) = articheck::scenario::open_shells::flat_sheet_door_resting_on_sheet_frame();
     let tmp = tempfile::tempdir().unwrap();
     let urdf = spec.write(tmp.path(), &truth).unwrap();
-    let problems: Vec<String> = [None, Some(1e-5)]
-        .into_iter()
-        .flat_map(|t| check_scenario(&urdf, None, t))
-        .collect();
-    assert!(problems.is_empty(), "{}", problems.join("\n"));
+    assert_no_problems(
+        [None, Some(1e-5)]
+            .into_iter()
+            .flat_map(|t| check_scenario(&urdf, None, t))
+            .collect(),
+    );
 }
 
 /// The 4 cm offset sheet hinge: at θ the wall's points just in front of the door's hinge
@@ -381,11 +388,7 @@ fn a_flat_sheet_door_resting_on_its_frame_closed_inward_is_as_deep_as_the_edge_i
 #[ignore = "src/sweep/depth.rs sample_points(): MAX_POINTS spaces the samples of a large sheet centimetres apart, wider than the step, so a sheet rest pair's first contact comes 8.6 tolerances deep (0.334 rad, closed form at most 0.078)"]
 fn a_sheet_door_hinged_behind_the_wall_touches_it_once_it_is_a_tolerance_deep() {
     let tmp = tempfile::tempdir().unwrap();
-    let urdfs = articheck::scenario::generate("open_shells", tmp.path(), 0).unwrap();
-    let urdf = urdfs
-        .iter()
-        .find(|u| u.parent().unwrap().ends_with("sheet_hinge_offset_through"))
-        .unwrap();
+    let urdf = &open_shell_urdf(tmp.path(), "sheet_hinge_offset_through");
     let options = CheckOptions {
         sweep: Some(SweepOptions {
             depth: true,

@@ -4,13 +4,14 @@
 //! holds under `--depth` (`"options": {"depth": true}`), which is what
 //! measures open-shell pairs; each direction may carry a `depth` block:
 //! `max_depth`, `depth_at_limit`, `q_at_max` (asset units, rad) and the
-//! `class` (`none`, `graze`, `passes-through`). Rest pairs expected to be
-//! measured are listed under `rest_pairs` with their `measure`.
+//! `class` (`none`, `graze`, `passes-through`). Pairs under `rest_pairs` must
+//! be rest pairs the sweep measures (by whichever measure but `none`: C008).
 //!
 //! Sheets are tiled into near-square quads: the depth is sampled on a grid
-//! over each triangle, and a long thin triangle would spend the point budget
-//! ([`crate::sweep::depth::MAX_POINTS`]) along its length, thinning out the
-//! edges whose points carry the deepest crossing.
+//! over each triangle, as fine as its longest edge allows within the point
+//! budget ([`crate::sweep::depth::MAX_POINTS`]), and past twice the budget only
+//! every k-th point is kept; a long thin triangle spends the budget along its
+//! length, and the thinning can skip the edge whose points cross deepest.
 
 use super::builder::{AssetSpec, JointSpec};
 use super::mechanisms::{contact, truth};
@@ -67,6 +68,13 @@ fn flat(a: DVec3, b: DVec3) -> TriMesh {
     rect(a, u, w)
 }
 
+fn named(name: &str) -> AssetSpec {
+    AssetSpec {
+        name: name.into(),
+        ..Default::default()
+    }
+}
+
 fn sheets(spec: &mut AssetSpec, link: &str, parts: impl IntoIterator<Item = TriMesh>) {
     if !spec.links.iter().any(|l| l.name == link) {
         spec.link(link, vec![]);
@@ -80,6 +88,13 @@ fn depth(max_depth: f64, at_limit: f64, q_at_max: Value, class: &str) -> Value {
     json!({"max_depth": max_depth, "depth_at_limit": at_limit, "q_at_max": q_at_max, "class": class})
 }
 
+/// The truth of an open-shell scenario, checked under `--depth`.
+fn depth_truth(name: &str, diagonal: f64, joints: Value, codes: &[&str], forbid: &[&str]) -> Value {
+    let mut t = truth(name, 1.0, diagonal, joints, codes, forbid);
+    t["options"] = json!({"depth": true});
+    t
+}
+
 fn no_depth() -> Value {
     depth(0.0, 0.0, Value::Null, "none")
 }
@@ -87,8 +102,8 @@ fn no_depth() -> Value {
 /// Carcass of the cabinet doors: W × D × H, open at the front, single sheets
 /// (left, right, bottom, top, back) whose front edges lie in the plane y = `front`.
 const CARCASS: (f64, f64, f64) = (0.6, 0.5, 0.8);
-/// The doors overlay the carcass: wider than it by this much on the far side, and
-/// taller by this much above and below, so that its front edges lie inside the door.
+/// The doors overlay the carcass: wider than it by this much on the far side and
+/// taller by half of it above and below, so that its front edges lie inside the door.
 const OVERLAY: f64 = 0.04;
 const DOOR_LIMITS: (f64, f64) = (-0.3, 1.5);
 
@@ -128,6 +143,23 @@ fn sheet_door(spec: &mut AssetSpec) {
     );
 }
 
+/// The door's truth: opening free to its limit (`upper`: the contact past it, if any),
+/// closing into the carcass (`lower`, with its status) through it by `deep` at the limit.
+fn door_joint(upper: Value, lower: Value, status_lower: &str, deep: f64) -> Value {
+    let mut joint = contact(
+        upper,
+        lower,
+        json!("free-past-limit"),
+        json!(status_lower),
+        ["door", "base"],
+    );
+    joint["depth"] = json!({
+        "upper": no_depth(),
+        "lower": depth(deep, deep, json!(DOOR_LIMITS.0), "passes-through"),
+    });
+    joint
+}
+
 fn door_diagonal(front: f64) -> f64 {
     let (w, d, h) = CARCASS;
     v(w + OVERLAY, front + d, h + OVERLAY).length()
@@ -145,10 +177,7 @@ fn door_diagonal(front: f64) -> f64 {
 /// ρ sin(Θ − θ*): 0.158 m at Θ = 0.3, a pass-through.
 pub fn sheet_door_into_sheet_frame() -> (AssetSpec, Value) {
     let g = 0.02;
-    let mut spec = AssetSpec {
-        name: "sheet_door_into_sheet_frame".into(),
-        ..Default::default()
-    };
+    let mut spec = named("sheet_door_into_sheet_frame");
     carcass(&mut spec, g);
     sheet_door(&mut spec);
     let (w, _, _) = CARCASS;
@@ -156,33 +185,23 @@ pub fn sheet_door_into_sheet_frame() -> (AssetSpec, Value) {
     let big_theta = -DOOR_LIMITS.0;
     let rho = (w * w + g * g).sqrt();
     let deep = rho * (big_theta - q_star).sin();
-    let mut joint = contact(
-        Value::Null,
-        json!(-q_star),
-        json!("free-past-limit"),
-        json!("limit-past-contact"),
-        ["door", "base"],
-    );
-    joint["depth"] = json!({
-        "upper": no_depth(),
-        "lower": depth(deep, deep, json!(DOOR_LIMITS.0), "passes-through"),
-    });
-    let mut t = truth(
+    let joint = door_joint(Value::Null, json!(-q_star), "limit-past-contact", deep);
+    let t = depth_truth(
         "sheet_door_into_sheet_frame",
-        1.0,
         door_diagonal(g),
         json!({"door_hinge": joint}),
         &["C001"],
         &["C002", "C008", "C009"],
     );
-    t["options"] = json!({"depth": true});
     (spec, t)
 }
 
 /// The refrigerator case on open shells: the door sheet resting at exactly distance 0
-/// on the front edges of a carcass of single sheets, so the pair is a rest pair
-/// measured by depth. The door carries a handle (a U of sheets standing 4 cm proud of
-/// its front at mid-height near its far edge), as a refrigerator's does.
+/// on the front edges of a carcass of single sheets, so the pair is a rest pair, which
+/// the sweep must measure (no C008). The door carries a handle (a U of sheets standing
+/// 4 cm proud of its front, 0.45 to 0.65 m up, near its far edge), as a refrigerator's
+/// does; it also puts the door's bulk in front of its plane, which the sweep needs to
+/// give the edges resting on it a side ([`flat_sheet_door_resting_on_sheet_frame`]).
 ///
 /// * Opening (towards −y) moves the door off the edges it rests on: free until its far
 ///   edge (radius W + overlay = R) meets a low neighbouring cabinet's side sheet at
@@ -193,12 +212,12 @@ pub fn sheet_door_into_sheet_frame() -> (AssetSpec, Value) {
 ///   the limit Θ the depth is W sin Θ (0.177 m at 0.3). The door's own points, which
 ///   cross the right sheet's plane, go at most W(1 − cos Θ) past it (2.7 cm).
 pub fn sheet_door_resting_on_sheet_frame() -> (AssetSpec, Value) {
-    let (spec, t) = resting_door("sheet_door_resting_on_sheet_frame", true);
-    (spec, t)
+    resting_door("sheet_door_resting_on_sheet_frame", true)
 }
 
 /// [`sheet_door_resting_on_sheet_frame`] without the handle: a door that is one flat
-/// sheet. Same closed forms.
+/// sheet. Same closed forms; not in [`all`], as the sweep still reads it too shallow
+/// (the ignored test in `tests/sweep_scenarios.rs`).
 pub fn flat_sheet_door_resting_on_sheet_frame() -> (AssetSpec, Value) {
     resting_door("flat_sheet_door_resting_on_sheet_frame", false)
 }
@@ -206,10 +225,7 @@ pub fn flat_sheet_door_resting_on_sheet_frame() -> (AssetSpec, Value) {
 fn resting_door(name: &str, handle: bool) -> (AssetSpec, Value) {
     let (w, _, h) = CARCASS;
     let c = 0.05;
-    let mut spec = AssetSpec {
-        name: name.into(),
-        ..Default::default()
-    };
+    let mut spec = named(name);
     carcass(&mut spec, 0.0);
     // The neighbouring cabinet's side, 0.3 m tall, beside the hinge.
     sheets(
@@ -234,27 +250,20 @@ fn resting_door(name: &str, handle: bool) -> (AssetSpec, Value) {
     let stop = (-c / big_r).acos();
     let big_theta = -DOOR_LIMITS.0;
     let deep = w * big_theta.sin();
-    let mut joint = contact(
+    let joint = door_joint(
         json!(stop),
         json!("tolerance"),
-        json!("free-past-limit"),
-        json!("blocked-at-reference"),
-        ["door", "base"],
+        "blocked-at-reference",
+        deep,
     );
-    joint["depth"] = json!({
-        "upper": no_depth(),
-        "lower": depth(deep, deep, json!(DOOR_LIMITS.0), "passes-through"),
-    });
-    let mut t = truth(
+    let mut t = depth_truth(
         name,
-        1.0,
         v(w + OVERLAY + c, 1.0 + 0.5, h + 0.1 + OVERLAY / 2.0).length(),
         json!({"door_hinge": joint}),
         &["C002"],
         &["C001", "C008", "C009"],
     );
-    t["options"] = json!({"depth": true});
-    t["rest_pairs"] = json!([{"links": ["door", "base"], "measure": "sheet-depth"}]);
+    t["rest_pairs"] = json!([{"links": ["door", "base"]}]);
     (spec, t)
 }
 
@@ -263,17 +272,15 @@ fn resting_door(name: &str, handle: bool) -> (AssetSpec, Value) {
 /// distance 0, hinged about a line `e` behind the wall (x = −e, z = 0) along −y, so that
 /// it opens towards +z. A door point at distance s from the axis is at
 /// x = −e + s cos θ: the points with s cos θ < e have gone e − s cos θ through the wall,
-/// and a wall point ζ in front of the door's plane is on the far side of it by
+/// and a wall point at height ζ above the door's rest plane is on the far side of it by
 /// e sin θ − ζ cos θ when its foot lies on the door (ζ ≥ e tan(θ/2)), at most e tan(θ/2).
 /// Both measures reach e at θ = π/2 and neither goes deeper before: max depth e at
 /// the limit π/2. With the graze depth at 1 % of the door's diagonal (12.8 mm), a 2 mm
-/// offset grazes and a 4 cm one passes through.
+/// offset grazes and a 4 cm one passes through. The first contact is not pinned: it
+/// comes when some sampled point is a tolerance deep, which depends on the sampling.
 pub fn sheet_hinge_offset(e: f64, name: &str) -> (AssetSpec, Value) {
     let (w, h) = (0.8, 1.0);
-    let mut spec = AssetSpec {
-        name: name.into(),
-        ..Default::default()
-    };
+    let mut spec = named(name);
     sheets(
         &mut spec,
         "wall",
@@ -287,30 +294,27 @@ pub fn sheet_hinge_offset(e: f64, name: &str) -> (AssetSpec, Value) {
             .axis(DVec3::NEG_Y)
             .limits(0.0, FRAC_PI_2),
     );
-    let class = if e < 0.01 * v(w, h, 0.0).length() {
+    let class = if e < crate::sweep::DEFAULT_GRAZE * v(w, h, 0.0).length() {
         "graze"
     } else {
         "passes-through"
     };
-    // Where the first contact comes depends on which sampled points first go a
-    // tolerance deep, not on a closed form; at the reference lower limit the search
-    // past it (towards −z) digs the edge in the same way.
+    // The lower limit is the reference; the search past it (towards −z) digs the
+    // edge in the same way, so a contact there may or may not be found.
     let joint = json!({
         "first_contact": {"upper": "any", "lower": "unspecified"},
         "status": {"upper": "limit-past-contact", "lower": ["ok", "free-past-limit"]},
         "contact_links": ["door", "wall"],
         "depth": {"upper": depth(e, e, json!(FRAC_PI_2), class)},
     });
-    let mut t = truth(
+    let mut t = depth_truth(
         name,
-        1.0,
         v(w, h + 0.2, 0.6).length(),
         json!({"hinge": joint}),
         &[],
         &["C008"],
     );
-    t["options"] = json!({"depth": true});
-    t["rest_pairs"] = json!([{"links": ["door", "wall"], "measure": "sheet-depth"}]);
+    t["rest_pairs"] = json!([{"links": ["door", "wall"]}]);
     (spec, t)
 }
 
@@ -338,10 +342,7 @@ pub fn sheet_hinge_offset(e: f64, name: &str) -> (AssetSpec, Value) {
 pub fn bucket_handle(inner: f64, outer: f64, name: &str) -> (AssetSpec, Value) {
     let (a, b, hb, k) = (0.15, 0.12, 0.30, 0.02);
     let (g, arm) = (0.015, 0.015);
-    let mut spec = AssetSpec {
-        name: name.into(),
-        ..Default::default()
-    };
+    let mut spec = named(name);
     sheets(
         &mut spec,
         "bucket",
@@ -401,15 +402,13 @@ pub fn bucket_handle(inner: f64, outer: f64, name: &str) -> (AssetSpec, Value) {
     } else {
         (&[], &["C001", "C002", "C008", "C009"])
     };
-    let mut t = truth(
+    let t = depth_truth(
         name,
-        1.0,
         v(2.0 * a, 2.0 * y1, hb - k + outer).length(),
         json!({"handle_pivot": joint}),
         codes,
         forbid,
     );
-    t["options"] = json!({"depth": true});
     (spec, t)
 }
 
