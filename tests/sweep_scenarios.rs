@@ -201,13 +201,26 @@ fn check_depth(
 }
 
 fn all_scenarios_match(step_fraction: Option<f64>, tolerance_fraction: Option<f64>) {
+    kind_matches("defaults", 15, step_fraction, tolerance_fraction, |_| true);
+}
+
+/// Every scenario of `kind` (at least `least` of them) against its truth, but for the
+/// problems `keep` leaves out.
+fn kind_matches(
+    kind: &str,
+    least: usize,
+    step_fraction: Option<f64>,
+    tolerance_fraction: Option<f64>,
+    keep: impl Fn(&str) -> bool,
+) {
     let dir = tempfile::tempdir().unwrap();
-    let urdfs = articheck::scenario::generate("defaults", dir.path(), 0).unwrap();
-    assert!(urdfs.len() >= 15, "{urdfs:?}");
+    let urdfs = articheck::scenario::generate(kind, dir.path(), 0).unwrap();
+    assert!(urdfs.len() >= least, "{urdfs:?}");
     assert_no_problems(
         urdfs
             .iter()
             .flat_map(|u| check_scenario(u, step_fraction, tolerance_fraction))
+            .filter(|p| keep(p))
             .collect(),
     );
 }
@@ -257,16 +270,6 @@ fn open_shell_urdf(root: &Path, dir: &str) -> std::path::PathBuf {
         .unwrap_or_else(|| panic!("no scenario {dir}"))
 }
 
-/// Every open-shell scenario, at the default tolerance and at 1e-5 of the diagonal.
-const OPEN_SHELLS: [&str; 6] = [
-    "sheet_door_into_sheet_frame",
-    "sheet_door_resting_on_sheet_frame",
-    "sheet_hinge_offset_graze",
-    "sheet_hinge_offset_through",
-    "bucket_handle_through_rim",
-    "bucket_handle_clears_wall",
-];
-
 /// Depths the sweep is known to get wrong, each pinned by an ignored test below: every
 /// other line of those scenarios' truths (first contacts, statuses, classes, codes, rest
 /// pairs) still holds, and is checked here.
@@ -287,13 +290,9 @@ fn known_defect(problem: &str) -> bool {
 }
 
 fn open_shells_match(tolerance_fraction: Option<f64>) {
-    assert_no_problems(
-        OPEN_SHELLS
-            .iter()
-            .flat_map(|d| open_shell(d, tolerance_fraction))
-            .filter(|p| !known_defect(p))
-            .collect(),
-    );
+    kind_matches("open_shells", 6, None, tolerance_fraction, |p| {
+        !known_defect(p)
+    });
 }
 
 /// The open-shell family under `--depth`: a single-sheet door closing into a frame of
@@ -382,8 +381,9 @@ fn a_flat_sheet_door_resting_on_its_frame_closed_inward_is_as_deep_as_the_edge_i
 /// wall), so a sweep that finds every point deeper than a tolerance reports the contact
 /// by 2·atan(2·tol/e) (0.078 rad at the default tolerance, leaving a tolerance for the
 /// sampling). It reports it at 0.334 rad, when the wall is already e·tan(0.167) = 6.7 mm
-/// (8.6 tolerances) behind the door: the points are sampled 1 to 4 cm apart, not the
-/// step (1.6 mm) apart, because each side is capped at 1024 points.
+/// (8.6 tolerances) behind the door: each side is capped at 1024 points, so the wall is
+/// sampled on a 2.6 cm grid, not the step (1.6 mm), and its row nearest the door's plane
+/// lies ζ = 1.3 cm above it, a tolerance behind the door once tan θ = (ζ + tol)/e: 0.332.
 #[test]
 #[ignore = "src/sweep/depth.rs sample_points(): MAX_POINTS spaces the samples of a large sheet centimetres apart, wider than the step, so a sheet rest pair's first contact comes 8.6 tolerances deep (0.334 rad, closed form at most 0.078)"]
 fn a_sheet_door_hinged_behind_the_wall_touches_it_once_it_is_a_tolerance_deep() {
