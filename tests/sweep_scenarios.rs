@@ -273,8 +273,7 @@ fn open_shell_urdf(root: &Path, dir: &str) -> std::path::PathBuf {
 /// Depths the sweep is known to get wrong, each pinned by an ignored test below: every
 /// other line of those scenarios' truths (first contacts, statuses, classes, codes, rest
 /// pairs) still holds, and is checked here.
-const KNOWN_DEPTH_DEFECTS: [&str; 3] = [
-    "sheet_door_into_sheet_frame/door_hinge/lower: max_depth",
+const KNOWN_DEPTH_DEFECTS: [&str; 2] = [
     "sheet_door_resting_on_sheet_frame/door_hinge/lower: max_depth",
     "sheet_hinge_offset_through/hinge/upper: max_depth",
 ];
@@ -322,15 +321,12 @@ fn assert_whole_truth(dir: &str) {
 
 /// Closing inward by Θ = 0.3 rad, the single-sheet door's plane has swept past the
 /// carcass's front edge at (W, g) = (0.6, 0.02) m: that edge lies ρ sin(Θ − atan(g/W)),
-/// ρ = √(W² + g²), = 0.1582 m behind it, and the sweep reads 0.1464 (at both tolerances).
-/// The depth is measured with sides taken just before the first contact, when that edge
-/// touches the door; a point resting on a face takes its part's side only when both
-/// parts' centroids lie off the face's plane, and this door is flat in its own plane, so
-/// the edge is dropped and the row of samples behind it (1.2 cm back) is the deepest.
-/// Giving the door any bulk off its plane (a 4 × 20 cm handle quad 4 cm in front) makes
-/// the sweep read 0.1582054, the closed form.
+/// ρ = √(W² + g²), = 0.1582 m behind it. The depth is measured with sides taken just
+/// before the first contact, when that edge touches the door, and the door is flat in its
+/// own plane: the edge takes the side of its own part (the carcass, behind the door).
+/// When a flat part's centroid was required off the plane too, the edge was dropped and
+/// the row of samples 1.2 cm behind it read 0.1464.
 #[test]
-#[ignore = "src/sweep/depth.rs: a point resting on a face of a part that is flat in that face's plane gets no side, so the carcass edge the door touches at first contact is never measured (0.1464 read, 0.1582 closed form)"]
 fn a_single_sheet_door_closed_into_its_sheet_frame_is_as_deep_as_the_frame_edge_behind_it() {
     assert_whole_truth("sheet_door_into_sheet_frame");
 }
@@ -360,10 +356,10 @@ fn a_sheet_door_hinged_4_cm_behind_the_wall_is_4_cm_deep_folded_to_the_wall() {
     assert_whole_truth("sheet_hinge_offset_through");
 }
 
-/// The flat-sheet door of the refrigerator case without a handle: both defects above at
-/// once (W sin Θ = 0.1773 closed form, 0.1455 read).
+/// The flat-sheet door of the refrigerator case without a handle (W sin Θ = 0.1773
+/// closed form): 0.1455 while a flat door also gave resting points no side, 0.1646 now.
 #[test]
-#[ignore = "as the two tests above: a flat door gives resting points no side, and the erosion-measured rest pair takes its depth sides at its first contact (0.1455 read, 0.1773 closed form)"]
+#[ignore = "as the test above: the erosion-measured rest pair takes its depth sides at its first contact (0.1646 read, 0.1773 closed form)"]
 fn a_flat_sheet_door_resting_on_its_frame_closed_inward_is_as_deep_as_the_edge_it_rested_on() {
     let (spec, truth) = articheck::scenario::open_shells::flat_sheet_door_resting_on_sheet_frame();
     let tmp = tempfile::tempdir().unwrap();

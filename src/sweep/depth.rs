@@ -588,8 +588,10 @@ impl Watch {
                 // parts lie on opposite sides of the face (a door on its frame).
                 // Both on one side (a drawer along the inside of its carcass,
                 // two coplanar drawer fronts) or flat in it: no side to keep.
+                // A part flat in the face's plane (a door that is one sheet) has no
+                // side of its own there: the point's part decides alone.
                 let (dx, dy) = (n.dot(self.bulk[0] - a), n.dot(self.bulk[1] - a));
-                if dx.abs() <= tol || dy.abs() <= tol || dx.signum() == dy.signum() {
+                if dx.abs() <= tol || (dy.abs() > tol && dx.signum() == dy.signum()) {
                     continue;
                 }
                 dx.signum()
