@@ -168,3 +168,65 @@ fn reading_stops_once_the_triangles_pass_max_triangles() {
         }
     }
 }
+
+/// Pairs the sweep lets through its broad phase plus the narrow-phase tests it ran,
+/// summed over every joint; and the wall time of the sweep alone.
+fn sweep_counted(urdf: &Path, tolerance: Option<f64>) -> (u64, std::time::Duration) {
+    let asset = articheck::model::Asset::load(urdf, &LoadOptions::default()).unwrap();
+    let options = articheck::sweep::SweepOptions {
+        tolerance,
+        ..Default::default()
+    };
+    let t0 = std::time::Instant::now();
+    let report = articheck::sweep::sweep_asset(&asset, &options).unwrap();
+    let took = t0.elapsed();
+    let joints = asset.kinematics.as_ref().unwrap().joints.len();
+    assert_eq!(report.sweeps.len(), joints);
+    for s in &report.sweeps {
+        // Boxes 2 cm apart, limits of 0.1 rad: nothing touches within them.
+        use articheck::sweep::Status;
+        for status in [s.status.upper, s.status.lower] {
+            assert!(
+                matches!(status, Status::Ok | Status::FreePastLimit),
+                "{}: {status:?}",
+                s.joint
+            );
+        }
+    }
+    let work = report
+        .sweeps
+        .iter()
+        .map(|s| (s.pairs + s.pair_tests) as u64)
+        .sum();
+    (work, took)
+}
+
+/// Each joint's moving part was once paired with every static link: cubic in a
+/// chain's length (the 200-link chain took 3.4 s, 1,333,300 pairs), quadratic in a
+/// star's width. With the broad phase the pairs and tests stay within a constant
+/// factor of the links. The star's tolerance is fixed: by default it is a fraction of
+/// the asset's size, and a star 10× wider would then have 10× the neighbours within
+/// it at rest.
+#[test]
+fn the_sweep_is_near_linear_on_long_chains_and_wide_stars() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (kind, n, tolerance) in [("chain", 100, None), ("star", 1_000, Some(1e-3))] {
+        let small = write(tmp.path(), kind, n);
+        let large = write(tmp.path(), kind, 10 * n);
+        let (ws, ts) = sweep_counted(&small, tolerance);
+        let (wl, tl) = sweep_counted(&large, tolerance);
+        eprintln!(
+            "{kind}: {n} links {ws} pairs+tests in {ts:?}; {} links {wl} in {tl:?}",
+            10 * n
+        );
+        assert!(
+            ws >= n as u64 / 2,
+            "{kind}: the counter counted nothing ({ws})"
+        );
+        let ratio = wl as f64 / ws as f64;
+        assert!(
+            ratio <= 15.0,
+            "{kind}: 10× the links took {ratio:.1}× the pairs and tests ({ws} → {wl})"
+        );
+    }
+}

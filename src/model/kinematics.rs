@@ -38,6 +38,8 @@ pub struct Kinematics {
     pub roots: Vec<usize>,
     /// Tree joints, parents before children.
     pub order: Vec<usize>,
+    /// Per joint, the joints that mimic it ([`Kinematics::followers`]).
+    followers: Vec<Vec<usize>>,
 }
 
 impl Kinematics {
@@ -114,8 +116,19 @@ impl Kinematics {
             child_joints,
             roots,
             order,
+            followers: Vec::new(),
         };
         kin.resolve_mimics(robot);
+        // Asked once per joint by every sweep: a scan of all joints each time made a
+        // wide tree's sweep quadratic.
+        kin.followers = vec![Vec::new(); kin.joints.len()];
+        for ji in 0..kin.joints.len() {
+            if let Some((leader, ..)) = kin.joints[ji].as_ref().and_then(|j| j.mimic)
+                && let Some(f) = kin.followers.get_mut(leader)
+            {
+                f.push(ji);
+            }
+        }
         kin
     }
 
@@ -267,32 +280,99 @@ impl Kinematics {
 
     /// Joints whose value follows `leader` (directly or through a chain).
     pub fn followers(&self, leader: usize) -> Vec<usize> {
-        self.joints
-            .iter()
-            .enumerate()
-            .filter(|(_, j)| {
-                j.as_ref()
-                    .and_then(|j| j.mimic)
-                    .is_some_and(|(l, ..)| l == leader)
-            })
-            .map(|(i, _)| i)
-            .collect()
+        self.followers.get(leader).cloned().unwrap_or_default()
     }
 
     /// Links that move when independent joint `ji` moves: its child's subtree plus
     /// the subtrees of its mimic followers.
     pub fn moving_links(&self, ji: usize) -> Vec<usize> {
+        let followers = self.followers(ji);
+        if followers.is_empty() {
+            return self.joints[ji]
+                .as_ref()
+                .map_or_else(Vec::new, |kj| self.subtree(kj.child));
+        }
         let mut links = Vec::new();
-        for j in std::iter::once(ji).chain(self.followers(ji)) {
+        let mut seen = vec![false; self.link_names.len()];
+        for j in std::iter::once(ji).chain(followers) {
             if let Some(kj) = &self.joints[j] {
                 for l in self.subtree(kj.child) {
-                    if !links.contains(&l) {
+                    if !std::mem::replace(&mut seen[l], true) {
                         links.push(l);
                     }
                 }
             }
         }
         links
+    }
+}
+
+/// Link poses carried from one configuration to the next. A sweep changes one
+/// joint (and its followers) at a time, and posing every link for each sample made
+/// the sweep of a wide tree quadratic. The poses are [`Kinematics::link_poses`]'s
+/// bit for bit: each link is still its parent's pose times its own joint's motion.
+#[derive(Default)]
+pub struct PoseCache {
+    q: Vec<f64>,
+    poses: Vec<Option<DAffine3>>,
+    changed: Vec<usize>,
+    stack: Vec<usize>,
+}
+
+impl PoseCache {
+    /// Poses for independent joint values `q`, and the links whose pose was
+    /// computed anew (possibly more than once).
+    pub fn update(&mut self, kin: &Kinematics, q: &[f64]) -> (&[Option<DAffine3>], &[usize]) {
+        self.changed.clear();
+        if self.poses.len() != kin.link_names.len() || self.q.len() != q.len() {
+            self.poses = kin.link_poses(q);
+            self.q = q.to_vec();
+            self.changed.extend(0..kin.link_names.len());
+            return (&self.poses, &self.changed);
+        }
+        const BLOCK: usize = 16;
+        for (b, (new, old)) in q.chunks(BLOCK).zip(self.q.chunks_mut(BLOCK)).enumerate() {
+            // Branch-free over a block: a wide tree's values are compared every sample.
+            let differ = new
+                .iter()
+                .zip(old.iter())
+                .fold(0, |d, (x, y)| d | (x.to_bits() ^ y.to_bits()));
+            if differ == 0 {
+                continue;
+            }
+            for (i, (x, y)) in new.iter().zip(old.iter_mut()).enumerate() {
+                if x.to_bits() != y.to_bits() {
+                    *y = *x;
+                    let ji = b * BLOCK + i;
+                    // Any order: a subtree posed again below one posed later is posed again.
+                    self.stack.push(ji);
+                    if let Some(f) = kin.followers.get(ji) {
+                        self.stack.extend(f);
+                    }
+                }
+            }
+        }
+        self.drain(kin, q);
+        (&self.poses, &self.changed)
+    }
+
+    /// Poses the subtrees below the joints stacked.
+    fn drain(&mut self, kin: &Kinematics, q: &[f64]) {
+        while let Some(j) = self.stack.pop() {
+            let Some(kj) = kin.joints.get(j).and_then(Option::as_ref) else {
+                continue;
+            };
+            let Some(parent) = self.poses[kj.parent] else {
+                continue;
+            };
+            let value = match kj.mimic {
+                Some((leader, m, o)) => m * q.get(leader).copied().unwrap_or(0.0) + o,
+                None => q.get(j).copied().unwrap_or(0.0),
+            };
+            self.poses[kj.child] = Some(parent * kj.origin * Kinematics::motion(kj, value));
+            self.changed.push(kj.child);
+            self.stack.extend(&kin.child_joints[kj.child]);
+        }
     }
 }
 

@@ -8,6 +8,7 @@
 //! advancement, [`clearance`]); when all are, the sweep jumps ahead.
 
 pub mod adjacency;
+pub mod broad;
 pub mod calibrate;
 pub mod clearance;
 pub mod depth;
@@ -25,6 +26,7 @@ use crate::model::kinematics::{KinJoint, Kinematics};
 use crate::model::urdf::JointType;
 use clearance::Motion;
 use glam::{DAffine3, DVec3};
+use rapier3d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rest::RestContact;
 use serde::Serialize;
 use std::collections::{HashMap, HashSet};
@@ -55,6 +57,9 @@ pub struct SweepOptions {
     /// left out (C008), and every contact gets a depth profile, a class
     /// (graze or passes-through) and, for grazes, C009 instead of C001.
     pub depth: bool,
+    /// Test every pair whose relative pose changes, without the broad phase
+    /// ([`broad`]): the same results, slower; for checking the broad phase.
+    pub every_pair: bool,
 }
 
 impl Default for SweepOptions {
@@ -66,6 +71,7 @@ impl Default for SweepOptions {
             skip_adjacent: false,
             graze: None,
             depth: false,
+            every_pair: false,
         }
     }
 }
@@ -201,6 +207,7 @@ impl JointSweep {
             samples: 0,
             pair_tests: 0,
             time_ms: 0.0,
+            tested: Vec::new(),
         }
     }
 }
@@ -240,6 +247,9 @@ pub struct JointSweep {
     pub samples: usize,
     pub pair_tests: usize,
     pub time_ms: f64,
+    /// The link pairs tested (`[a, b]`, a moving), for checking the broad phase.
+    #[serde(skip)]
+    pub tested: Vec<[usize; 2]>,
 }
 
 /// How the sweep was set up, for reading its numbers.
@@ -303,7 +313,35 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
     } else {
         HashSet::new()
     };
-    let rest_contacts = find_rest_contacts(&mut world, kin, &rigid, &skipped, tol_w, options.depth);
+    let boxes = broad::RestBoxes::new(&world, &reference_poses);
+    let near_at_rest = match options.every_pair {
+        true => None,
+        false => Some(boxes.pairs_within(tol_w)),
+    };
+    let rest_contacts = find_rest_contacts(
+        &mut world,
+        kin,
+        (&rigid, &skipped),
+        near_at_rest.as_deref(),
+        tol_w,
+        options.depth,
+    );
+    let links = kin.link_names.len();
+    let neighbours = |pairs: &mut dyn Iterator<Item = (usize, usize)>| {
+        let mut by_link = vec![Vec::new(); links];
+        for (a, b) in pairs {
+            by_link[a].push(b);
+            by_link[b].push(a);
+        }
+        for partners in &mut by_link {
+            partners.sort_unstable();
+            partners.dedup();
+        }
+        by_link
+    };
+    let rest_partners = neighbours(&mut rest_contacts.iter().map(|r| r.index));
+    let skipped_partners = neighbours(&mut skipped.iter().copied());
+    let shaped = (0..links).filter(|&l| world.has_shape(l)).count();
     let copies = find_copies(&world, &rest_contacts, tol_w);
     let rest_index: HashMap<(usize, usize), usize> = rest_contacts
         .iter()
@@ -325,6 +363,10 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
             rest: &rest_contacts,
             rest_index: &rest_index,
             skipped: &skipped,
+            boxes: &boxes,
+            rest_partners: &rest_partners,
+            skipped_partners: &skipped_partners,
+            shaped,
             tol_w,
             step_w,
             options,
@@ -467,11 +509,13 @@ fn rigid_groups(kin: &Kinematics) -> Vec<usize> {
     (0..group.len()).map(|i| find(&mut group, i)).collect()
 }
 
+/// `close` lists the pairs whose boxes come within `tol_w` ([`broad::RestBoxes::pairs_within`]):
+/// no other pair can touch, overlap or hold the other; `None` asks every pair.
 fn find_rest_contacts(
     world: &mut World,
     kin: &Kinematics,
-    rigid: &[usize],
-    skipped: &HashSet<(usize, usize)>,
+    (rigid, skipped): (&[usize], &HashSet<(usize, usize)>),
+    close: Option<&[(usize, usize)]>,
     tol_w: f32,
     sheets: bool,
 ) -> Vec<RestContact> {
@@ -486,6 +530,18 @@ fn find_rest_contacts(
     let links: Vec<usize> = (0..kin.link_names.len())
         .filter(|&l| world.has_shape(l))
         .collect();
+    let every: Vec<(usize, usize)>;
+    let close = match close {
+        Some(close) => close,
+        None => {
+            every = links
+                .iter()
+                .enumerate()
+                .flat_map(|(i, &a)| links[i + 1..].iter().map(move |&b| (a, b)))
+                .collect();
+            &every
+        }
+    };
     let depth = |mut l: usize| {
         let mut d = 0;
         while let Some(j) = kin.parent_joint[l].and_then(|j| kin.joints[j].as_ref()) {
@@ -498,32 +554,30 @@ fn find_rest_contacts(
         d
     };
     let mut out = Vec::new();
-    for (i, &a) in links.iter().enumerate() {
-        for &b in &links[i + 1..] {
-            if rigid[a] == rigid[b] || skipped.contains(&key(a, b)) {
-                continue;
-            }
-            let overlapping = candidates.contains(&((a, Variant::Plain), (b, Variant::Plain)));
-            let contained = overlapping && world.contains(a, b);
-            // Closer than the tolerance is touching, distance 0 included: the
-            // exact test alone classes a door 10 µm above its body as separated,
-            // and then reports its first µrad of travel as a collision.
-            let near = touching.contains(&key(a, b)) || world.within(a, b, tol_w as f64);
-            if !near && !contained {
-                continue;
-            }
-            // Erode the deeper link: usually the moving part resting against its body.
-            let (x, y) = if depth(a) > depth(b) || (depth(a) == depth(b) && a > b) {
-                (a, b)
-            } else {
-                (b, a)
-            };
-            let mut rc = rest::measure(world, x, y, tol_w, contained, sheets);
-            if contained {
-                rc.overlap = None;
-            }
-            out.push(rc);
+    for &(a, b) in close {
+        if rigid[a] == rigid[b] || skipped.contains(&key(a, b)) {
+            continue;
         }
+        let overlapping = candidates.contains(&((a, Variant::Plain), (b, Variant::Plain)));
+        let contained = overlapping && world.contains(a, b);
+        // Closer than the tolerance is touching, distance 0 included: the
+        // exact test alone classes a door 10 µm above its body as separated,
+        // and then reports its first µrad of travel as a collision.
+        let near = touching.contains(&key(a, b)) || world.within(a, b, tol_w as f64);
+        if !near && !contained {
+            continue;
+        }
+        // Erode the deeper link: usually the moving part resting against its body.
+        let (x, y) = if depth(a) > depth(b) || (depth(a) == depth(b) && a > b) {
+            (a, b)
+        } else {
+            (b, a)
+        };
+        let mut rc = rest::measure(world, x, y, tol_w, contained, sheets);
+        if contained {
+            rc.overlap = None;
+        }
+        out.push(rc);
     }
     out
 }
@@ -571,6 +625,14 @@ struct JointContext<'a> {
     rest_index: &'a HashMap<(usize, usize), usize>,
     /// Pairs left out of every sweep (`skip_adjacent`).
     skipped: &'a HashSet<(usize, usize)>,
+    /// The broad phase's boxes at the reference.
+    boxes: &'a broad::RestBoxes,
+    /// Per link, the links it forms a rest contact with, and those it is never
+    /// tested against (`skipped`).
+    rest_partners: &'a [Vec<usize>],
+    skipped_partners: &'a [Vec<usize>],
+    /// How many links have geometry.
+    shaped: usize,
     tol_w: f32,
     step_w: f64,
     options: &'a SweepOptions,
@@ -669,6 +731,15 @@ impl PairTest {
     }
 }
 
+/// How far a joint's moving part can go: what the broad phase bounds it by.
+struct Reach<'c> {
+    /// Per moving link, the joints above it that move with the swept one.
+    chains: &'c HashMap<usize, Vec<speed::ChainJoint>>,
+    /// The joint's whole searched range, and its farthest travel from the reference.
+    span: f64,
+    travel: f64,
+}
+
 struct Hit {
     test: PairTest,
 }
@@ -735,18 +806,24 @@ impl JointContext<'_> {
             out.reason = Some(r);
             return out;
         }
-        let pairs = self.pairs(ji, &moving);
-        out.pairs = pairs.len();
-        if pairs.is_empty() {
-            out.reason = Some("the moving links have no geometry to collide with anything".into());
-            return out;
-        }
         let r = self.reference[ji];
         // The search range depends on the tolerance in joint units, which depends
         // on the speed bound, which needs the range for prismatic followers: the
         // leader's own bound gives the widest range, so it bounds the travel.
         let (_, widest) = self.search_ranges(j, r, self.tol_w as f64 / self.lever(j, &moving));
         let chains = self.chains(ji, &moving);
+        let reach = Reach {
+            chains: &chains,
+            span: widest.1 - widest.0,
+            travel: (widest.0 - r).abs().max((widest.1 - r).abs()),
+        };
+        let (pairs, any) = self.pairs(ji, &moving, Some(&reach), &[]);
+        out.pairs = pairs.len();
+        out.tested = pairs.iter().map(|p| p.links().into()).collect();
+        if !any {
+            out.reason = Some("the moving links have no geometry to collide with anything".into());
+            return out;
+        }
         let speed = self.surface_speed(&chains, &moving, widest.1 - widest.0);
         // Joint travel that moves the fastest surface point by one world unit.
         let per_unit = 1.0 / speed.max(1e-9);
@@ -802,8 +879,14 @@ impl JointContext<'_> {
                     if before_limit {
                         let (a, b) = hit.test.links();
                         let stopper = if moving.contains(&a) { b } else { a };
-                        blocked[d] =
-                            self.blocked_by(ji, stopper, (&pairs, &motions), (r, limit), per_unit);
+                        blocked[d] = self.blocked_by(
+                            ji,
+                            stopper,
+                            (&pairs, &moving, &reach),
+                            &motions,
+                            (r, limit),
+                            per_unit,
+                        );
                     }
                     if !self.options.depth {
                         continue;
@@ -857,7 +940,8 @@ impl JointContext<'_> {
         &mut self,
         ji: usize,
         stopper: usize,
-        (pairs, motions): (&[PairTest], &HashMap<usize, Motion>),
+        (pairs, moving, reach): (&[PairTest], &[usize], &Reach),
+        motions: &HashMap<usize, Motion>,
         (r, limit): (f64, f64),
         per_unit: f64,
     ) -> Option<BlockedBy> {
@@ -876,9 +960,12 @@ impl JointContext<'_> {
                 clear_from,
             })
         };
+        let carried = kin.moving_links(k);
+        // Moving `k` brings what it carries into reach: the broad phase's pairs were
+        // chosen with everything else at its reference.
+        let pairs = &self.blocker_pairs(ji, (k, lo, hi), &carried, (pairs, moving, reach));
         // Something `k` does not move stops it as well: no value of `k` clears it (one
         // sweep, where searching `k`'s range would cost dozens).
-        let carried = kin.moving_links(k);
         let others: Vec<PairTest> = pairs
             .iter()
             .filter(|p| {
@@ -1123,45 +1210,94 @@ impl JointContext<'_> {
         None
     }
 
-    /// Every pair whose relative pose changes when joint `ji` moves.
-    fn pairs(&self, ji: usize, moving: &[usize]) -> Vec<PairTest> {
-        let shaped: Vec<usize> = (0..self.kin.link_names.len())
-            .filter(|&l| self.world.has_shape(l))
-            .collect();
-        let is_moving: HashSet<usize> = moving.iter().copied().collect();
+    /// Every pair whose relative pose changes when joint `ji` moves, in a fixed order
+    /// (moving links as listed, each with its partners by index, then pairs inside the
+    /// moving set), and whether there is any. With `reach`, only those the broad phase
+    /// lets through: a static partner of a moving link is one whose reference box meets
+    /// the link's swept box, one it rests against, or one of `also` (links with the
+    /// boxes they can be anywhere in) whose box meets it.
+    fn pairs(
+        &self,
+        ji: usize,
+        moving: &[usize],
+        reach: Option<&Reach>,
+        also: &[(usize, Aabb)],
+    ) -> (Vec<PairTest>, bool) {
+        let reach = reach.filter(|_| !self.options.every_pair);
+        let n = self.kin.link_names.len();
+        let mut is_moving = vec![false; n];
+        moving.iter().for_each(|&m| is_moving[m] = true);
+        let is_static = |o: usize| !is_moving[o] && self.world.has_shape(o);
+        let shaped_moving = moving.iter().filter(|m| self.world.has_shape(**m)).count();
+        let shaped_static = self.shaped - shaped_moving;
+        let mut any = false;
         let mut candidates: Vec<(usize, usize)> = Vec::new();
+        let mut partners = Vec::new();
+        // One box test spares a tree query for the links that pass nowhere near the
+        // static ones (most of a long chain, below the joint swept).
+        // Worth its pass over every link only when many links move.
+        let statics = (reach.is_some() && shaped_moving * 32 >= n)
+            .then(|| self.boxes.union((0..n).filter(|&o| is_static(o))));
+        let worth_asking = |swept: &Aabb| match statics {
+            None => true,
+            Some(None) => false,
+            Some(Some(b)) => b.intersects(swept),
+        };
         for &m in moving.iter().filter(|m| self.world.has_shape(**m)) {
-            for &o in shaped.iter().filter(|o| !is_moving.contains(o)) {
-                candidates.push((m, o));
+            let skipped = self.skipped_partners[m].iter().filter(|&&o| is_static(o));
+            any |= shaped_static > skipped.count();
+            let Some(reach) = reach else {
+                candidates.extend((0..n).filter(|&o| is_static(o)).map(|o| (m, o)));
+                continue;
+            };
+            partners.clear();
+            partners.extend(self.rest_partners[m].iter().copied());
+            if let Some(swept) = self.swept_box(m, reach) {
+                if worth_asking(&swept) {
+                    partners.extend(self.boxes.meeting(&swept));
+                }
+                partners.extend(
+                    also.iter()
+                        .filter(|(_, b)| b.intersects(&swept))
+                        .map(|(o, _)| *o),
+                );
             }
+            partners.retain(|&o| is_static(o));
+            partners.sort_unstable();
+            partners.dedup();
+            candidates.extend(partners.iter().map(|&o| (m, o)));
         }
         // Inside the moving set, links driven by different joints (a mimic
-        // gripper's fingers) move relative to each other.
-        let probe = {
-            let mut q = self.reference.to_vec();
-            q[ji] += 0.37;
-            self.kin.link_poses(&q)
-        };
-        let rest = self.reference_poses;
-        let inner: Vec<usize> = moving
-            .iter()
-            .copied()
-            .filter(|m| self.world.has_shape(*m))
-            .collect();
-        for (i, &a) in inner.iter().enumerate() {
-            for &b in &inner[i + 1..] {
-                if let (Some(ra), Some(rb), Some(pa), Some(pb)) =
-                    (rest[a], rest[b], probe[a], probe[b])
-                {
-                    let before = ra.inverse() * rb;
-                    let after = pa.inverse() * pb;
-                    if !affine_close(&before, &after) {
-                        candidates.push((a, b));
+        // gripper's fingers) move relative to each other; without followers the
+        // moving set turns as one body.
+        if !self.kin.followers(ji).is_empty() {
+            let probe = {
+                let mut q = self.reference.to_vec();
+                q[ji] += 0.37;
+                self.kin.link_poses(&q)
+            };
+            let rest = self.reference_poses;
+            let inner: Vec<usize> = moving
+                .iter()
+                .copied()
+                .filter(|m| self.world.has_shape(*m))
+                .collect();
+            for (i, &a) in inner.iter().enumerate() {
+                for &b in &inner[i + 1..] {
+                    if let (Some(ra), Some(rb), Some(pa), Some(pb)) =
+                        (rest[a], rest[b], probe[a], probe[b])
+                    {
+                        let before = ra.inverse() * rb;
+                        let after = pa.inverse() * pb;
+                        if !affine_close(&before, &after) {
+                            any |= !self.skipped.contains(&key(a, b));
+                            candidates.push((a, b));
+                        }
                     }
                 }
             }
         }
-        candidates
+        let pairs = candidates
             .into_iter()
             .filter(|&(a, b)| !self.skipped.contains(&key(a, b)))
             .map(|(a, b)| match self.rest_index.get(&key(a, b)) {
@@ -1176,7 +1312,47 @@ impl JointContext<'_> {
                     }
                 }
             })
-            .collect()
+            .collect();
+        (pairs, any)
+    }
+
+    /// A box holding everywhere moving link `m` can be during the sweep.
+    fn swept_box(&self, m: usize, reach: &Reach) -> Option<Aabb> {
+        let chain = reach.chains.get(&m)?;
+        self.boxes
+            .swept(m, chain, self.world.scale, reach.span, reach.travel)
+    }
+
+    /// The pairs [`JointContext::blocked_by`] tests while joint `k` (range `lo..hi`) holds
+    /// other values than its reference, moving the links it `carried`: the sweep's `pairs`
+    /// and those the carried links can come into.
+    fn blocker_pairs(
+        &self,
+        ji: usize,
+        (k, lo, hi): (usize, f64, f64),
+        carried: &[usize],
+        (pairs, moving, reach): (&[PairTest], &[usize], &Reach),
+    ) -> Vec<PairTest> {
+        // A part both joints move: its swept box under the two together is not bounded
+        // here, so every pair is tested.
+        if carried.iter().any(|l| moving.contains(l)) {
+            return self.pairs(ji, moving, None, &[]).0;
+        }
+        if self.options.every_pair {
+            return pairs.to_vec();
+        }
+        let chains = self.chains(k, carried);
+        let rk = self.reference[k];
+        let theirs = Reach {
+            chains: &chains,
+            span: hi - lo,
+            travel: (lo - rk).abs().max((hi - rk).abs()),
+        };
+        let also: Vec<(usize, Aabb)> = carried
+            .iter()
+            .filter_map(|&c| Some((c, self.swept_box(c, &theirs)?)))
+            .collect();
+        self.pairs(ji, moving, Some(reach), &also).0
     }
 
     /// World units a moving point travels per unit of `j` through `j` alone: its
@@ -1208,23 +1384,36 @@ impl JointContext<'_> {
                 None
             }
         };
+        // Root-first chains of the links walked so far: each is its parent's and
+        // its own joint's, so a long chain's links are not walked to the root each.
+        let mut known: HashMap<usize, Vec<speed::ChainJoint>> = HashMap::new();
         let mut chains = HashMap::new();
+        let mut path = Vec::new();
         for &m in moving {
-            let mut chain = Vec::new();
+            path.clear();
             let mut link = m;
+            let mut chain = Vec::new();
             // Bounded walk: a malformed tree must not loop.
-            for _ in 0..self.kin.joints.len() {
+            for _ in 0..=self.kin.joints.len() {
+                if let Some(c) = known.get(&link) {
+                    chain = c.clone();
+                    break;
+                }
                 let Some(j) = self.kin.parent_joint[link]
                     .and_then(|s| Some((s, self.kin.joints[s].as_ref()?)))
                 else {
+                    known.insert(link, Vec::new());
                     break;
                 };
-                if let Some(g) = gain(j.0) {
-                    chain.push(self.chain_joint(j.1, g));
-                }
+                path.push(j);
                 link = j.1.parent;
             }
-            chain.reverse();
+            for &(s, j) in path.iter().rev() {
+                if let Some(g) = gain(s) {
+                    chain.push(self.chain_joint(j, g));
+                }
+                known.insert(j.child, chain.clone());
+            }
             chains.insert(m, chain);
         }
         chains

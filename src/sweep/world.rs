@@ -76,6 +76,7 @@ pub struct World {
     poses64: Vec<Option<DAffine3>>,
     /// The joint values of the last poses (independent joints).
     posed: Vec<f64>,
+    link_poses: crate::model::kinematics::PoseCache,
     pub pose_queries: usize,
     pub pair_tests: usize,
     /// Distance (world units) a vertex must be inside another mesh to count as contained.
@@ -142,6 +143,7 @@ impl World {
             poses: vec![None; n],
             poses64: vec![None; n],
             posed: Vec::new(),
+            link_poses: Default::default(),
             pose_queries: 0,
             pair_tests: 0,
             contain_margin: 0.0,
@@ -426,12 +428,13 @@ impl World {
     /// Poses every link for `q` without running the pipeline: inside a sweep the
     /// candidate pairs are known and culled by their boxes, and the narrow phase's
     /// GJK tests on every overlapping pair were most of the cost (measured on PR2).
+    /// Only the links below joints whose value changed are posed again.
     pub fn pose_links(&mut self, q: &[f64]) {
-        let poses = self.kin.link_poses(q);
+        let (poses, changed) = self.link_poses.update(&self.kin, q);
         self.posed.clear();
         self.posed.extend_from_slice(q);
-        for (link, body) in self.body_of.iter().enumerate() {
-            let (Some(body), Some(Some(p))) = (body, poses.get(link)) else {
+        for &link in changed {
+            let (Some(body), Some(Some(p))) = (&self.body_of[link], poses.get(link)) else {
                 continue;
             };
             let pose = to_pose(p, self.scale);
