@@ -63,6 +63,11 @@ pub fn content_hash(path: &Path, load: &LoadOptions) -> Option<String> {
 /// sees them. Only the XML tree is built: the full URDF reader would double the
 /// parsing cost of every checked asset (a third of `check --no-sweep` on large trees).
 fn mesh_filenames(text: &str) -> Vec<String> {
+    // No element named `mesh` without the word: a scene of primitives (a 100,000-link
+    // chain of boxes spent a fifth of its `check --no-sweep` here) needs no XML tree.
+    if !text.contains("mesh") {
+        return Vec::new();
+    }
     let opts = roxmltree::ParsingOptions {
         allow_dtd: false,
         nodes_limit: urdf::NODES_LIMIT,

@@ -54,17 +54,27 @@ impl Welder {
     }
 }
 
-/// Bit pattern of a position, hashed as two words instead of through the
+/// Bit pattern of a position, hashed as one mixed word instead of through the
 /// generic slice path (length prefix plus a byte loop).
 #[derive(PartialEq, Eq)]
 struct Key([u32; 3]);
 
 impl Hash for Key {
     fn hash<H: Hasher>(&self, state: &mut H) {
+        // Mixed before the Fx hasher sees it: Fx's low bits (the table's bucket) depend
+        // only on its input's low bits, so the corners of a regular grid shared a few
+        // thousand buckets and a 10M-triangle STL took 150 s to weld.
         let [x, y, z] = self.0;
-        state.write_u64(x as u64 | (y as u64) << 32);
-        state.write_u32(z);
+        let word = mix(x as u64 | (y as u64) << 32) ^ z as u64;
+        state.write_u64(mix(word));
     }
+}
+
+/// splitmix64's finaliser: every output bit depends on every input bit.
+fn mix(mut v: u64) -> u64 {
+    v = (v ^ (v >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    v = (v ^ (v >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    v ^ (v >> 31)
 }
 
 /// Bit pattern of `v` with `-0.0` folded onto `0.0` (adding 0.0 does exactly that
