@@ -325,6 +325,11 @@ impl PoseCache {
         &self.poses
     }
 
+    /// The independent joint values of the last update.
+    pub fn values(&self) -> &[f64] {
+        &self.q
+    }
+
     /// Poses for independent joint values `q`, and the links whose pose was
     /// computed anew (possibly more than once).
     pub fn update(&mut self, kin: &Kinematics, q: &[f64]) -> (&[Option<DAffine3>], &[usize]) {

@@ -311,12 +311,9 @@ impl Arc {
     /// Where the arc from `p0` last meets the plane through `a` with unit
     /// normal `n`, if it does.
     fn last_crossing(&self, p0: DVec3, n: DVec3, a: DVec3) -> Option<DVec3> {
-        let w = p0 - self.c;
-        let along = self.u * self.u.dot(w);
-        let perp = w - along;
-        let side = self.u.cross(perp);
+        let (centre, perp, side) = self.circle(p0);
         // n·(r(t) − a) = A cos t + B sin t + C.
-        let (big_a, big_b, big_c) = (n.dot(perp), n.dot(side), n.dot(self.c + along - a));
+        let (big_a, big_b, big_c) = (n.dot(perp), n.dot(side), n.dot(centre - a));
         let r = big_a.hypot(big_b);
         if r < 1e-12 || big_c.abs() > r {
             return None;
@@ -336,16 +333,22 @@ impl Arc {
             }
         }
         let t = last?;
-        Some(self.c + along + perp * t.cos() + side * t.sin())
+        Some(centre + perp * t.cos() + side * t.sin())
+    }
+
+    /// The circle `p0` turns on, `(centre, perp, side)`: at angle t it is at
+    /// centre + perp cos t + side sin t.
+    fn circle(&self, p0: DVec3) -> (DVec3, DVec3, DVec3) {
+        let w = p0 - self.c;
+        let along = self.u * self.u.dot(w);
+        let perp = w - along;
+        (self.c + along, perp, self.u.cross(perp))
     }
 
     /// The box of the arc from `p0`, `(min, max)`: its ends and, per
     /// coordinate, the turning points x(t) = X + P cos t + S sin t passes.
     fn bounds(&self, p0: DVec3) -> (DVec3, DVec3) {
-        let w = p0 - self.c;
-        let along = self.u * self.u.dot(w);
-        let (perp, centre) = (w - along, self.c + along);
-        let side = self.u.cross(perp);
+        let (centre, perp, side) = self.circle(p0);
         let at = |t: f64| centre + perp * t.cos() + side * t.sin();
         let (lo, hi) = (self.psi.min(0.0), self.psi.max(0.0));
         let (mut min, mut max) = (at(lo).min(at(hi)), at(lo).max(at(hi)));
@@ -360,7 +363,7 @@ impl Arc {
                 if t > hi {
                     break;
                 }
-                let x = centre[k] + pk * t.cos() + sk * t.sin();
+                let x = at(t)[k];
                 min[k] = min[k].min(x);
                 max[k] = max[k].max(x);
                 t += std::f64::consts::PI;
@@ -585,11 +588,11 @@ impl Watch {
                 side
             } else {
                 // Resting on the face: its side is its own part's, when the two
-                // parts lie on opposite sides of the face (a door on its frame).
-                // Both on one side (a drawer along the inside of its carcass,
-                // two coplanar drawer fronts) or flat in it: no side to keep.
-                // A part flat in the face's plane (a door that is one sheet) has no
-                // side of its own there: the point's part decides alone.
+                // parts lie on opposite sides of the face (a door on its frame)
+                // or the face's part is flat in its plane (a door that is one
+                // sheet has no side of its own there). Both on one side (a
+                // drawer along the inside of its carcass, two coplanar drawer
+                // fronts) or its own part flat in it: no side to keep.
                 let (dx, dy) = (n.dot(self.bulk[0] - a), n.dot(self.bulk[1] - a));
                 if dx.abs() <= tol || (dy.abs() > tol && dx.signum() == dy.signum()) {
                     continue;
@@ -669,7 +672,7 @@ fn on_surface(mesh: &TriMesh, p: DVec3, tol: f64) -> bool {
 pub struct SheetPair {
     pub a: usize,
     pub b: usize,
-    /// The joint values when the sides were taken (independent joints).
+    /// Every joint's value when the sides were taken (mimics resolved).
     pub rest_values: Vec<f64>,
     /// `[a's points in b, b's points in a]`.
     watches: [Watch; 2],
@@ -829,6 +832,13 @@ mod tests {
         TriMesh::new(v, vec![[0, 1, 2], [0, 2, 3]]).unwrap()
     }
 
+    /// A turn by `q` about the line along y through `hinge`.
+    fn about_y(hinge: DVec3, q: f64) -> DAffine3 {
+        DAffine3::from_translation(hinge)
+            * DAffine3::from_axis_angle(DVec3::Y, q)
+            * DAffine3::from_translation(-hinge)
+    }
+
     /// The 1 × 1 sheet in z = 0, x and y from 0 to 1.
     fn unit_sheet() -> TriMesh {
         quad([
@@ -931,11 +941,7 @@ mod tests {
             &DAffine3::IDENTITY,
             [DVec3::new(0.5, 0.5, 0.3), DVec3::new(0.5, 0.5, -0.1)],
         );
-        let turn = |q: f64| {
-            DAffine3::from_translation(hinge)
-                * DAffine3::from_axis_angle(DVec3::Y, q)
-                * DAffine3::from_translation(-hinge)
-        };
+        let turn = |q: f64| about_y(hinge, q);
         let r = (p0 - hinge).with_y(0.0).length();
         // From 166° round over the rim (x = 0.9 + r > 1) to just below the
         // hinge: 256°, the long way, ending under the sheet.
@@ -1137,9 +1143,7 @@ mod tests {
             &DAffine3::IDENTITY,
             [DVec3::new(0.5, 0.5, 0.3), DVec3::new(0.5, 0.5, -0.1)],
         );
-        let half = DAffine3::from_translation(hinge)
-            * DAffine3::from_axis_angle(DVec3::Y, std::f64::consts::PI)
-            * DAffine3::from_translation(-hinge);
+        let half = about_y(hinge, std::f64::consts::PI);
         let depth = |turn: f64| {
             w.deepest(
                 &sheet_mesh,

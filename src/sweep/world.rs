@@ -74,10 +74,8 @@ pub struct World {
     poses: Vec<Option<Pose>>,
     /// The same in double precision, for the exact triangle tests.
     poses64: Vec<Option<DAffine3>>,
-    /// The joint values of the last poses (independent joints).
-    posed: Vec<f64>,
-    /// Every link's frame at the last poses (asset units), bodies or not:
-    /// where a joint's axis points.
+    /// Every link's frame at the last poses (asset units), bodies or not
+    /// (where a joint's axis points), and the joint values they were posed at.
     link_poses: crate::model::kinematics::PoseCache,
     pub pose_queries: usize,
     pub pair_tests: usize,
@@ -144,7 +142,6 @@ impl World {
             narrow: NarrowPhase::new(),
             poses: vec![None; n],
             poses64: vec![None; n],
-            posed: Vec::new(),
             link_poses: Default::default(),
             pose_queries: 0,
             pair_tests: 0,
@@ -274,16 +271,17 @@ impl World {
             spacing,
             tol + near as f64,
         );
-        pair.rest_values = self.posed.clone();
+        pair.rest_values = self.kin.resolve(self.link_poses.values());
         Some(pair)
     }
 
-    /// How `a` and `b` moved relative to each other since joint values `rest`:
+    /// How `a` and `b` moved relative to each other since joint values `rest`
+    /// (every joint's, mimics resolved):
     /// through the one joint between them that changed, or several.
     fn path_since(&self, a: usize, b: usize, rest: &[f64]) -> super::depth::Path {
         use super::depth::Path;
         // Mimics resolved: a follower between them moves with its leader.
-        let (now, rest) = (self.kin.resolve(&self.posed), self.kin.resolve(rest));
+        let now = self.kin.resolve(self.link_poses.values());
         let above = |mut l: usize| {
             let mut joints = Vec::new();
             // Bounded walk: a malformed tree must not loop.
@@ -439,8 +437,6 @@ impl World {
     /// Only the links below joints whose value changed are posed again.
     pub fn pose_links(&mut self, q: &[f64]) {
         let (poses, changed) = self.link_poses.update(&self.kin, q);
-        self.posed.clear();
-        self.posed.extend_from_slice(q);
         for &link in changed {
             let (Some(body), Some(Some(p))) = (&self.body_of[link], poses.get(link)) else {
                 continue;
