@@ -211,6 +211,30 @@ impl Sheet {
         }
     }
 
+    /// Whether a point that went from `p0` to `p` (signed distances `d0`, `d`
+    /// from face `f`'s plane, on opposite sides) went through `f`: where its
+    /// path met the plane (at rest for a point resting on it, else the last
+    /// meeting of its path with the plane) lies on the sheet. Along one slide
+    /// or one turn that meeting stays put as the point goes on.
+    fn went_through(
+        &self,
+        f: usize,
+        [p0, p]: [DVec3; 2],
+        [d0, d]: [f64; 2],
+        resting: bool,
+        arc: Option<&Arc>,
+        tol: f64,
+    ) -> bool {
+        let (n, a) = (self.normals[f], self.tris[f][0]);
+        let through = if resting {
+            p0
+        } else {
+            arc.and_then(|arc| arc.last_crossing(p0, n, a))
+                .unwrap_or_else(|| p0 + (p - p0) * (d0 / (d0 - d)))
+        };
+        self.within(f, through - n.dot(through - a) * n, tol, tol)
+    }
+
     /// Whether the projection of `p` onto face `f`'s plane lies in the face, at
     /// least `margin` from its rims and folds and at most `slack` past its
     /// smooth edges (where the neighbouring face takes over).
@@ -270,6 +294,16 @@ impl Path {
             other => other,
         }
     }
+}
+
+/// The motion of the watched points from where they are, per unit of the
+/// path's parameter, in `y`'s frame.
+#[derive(Clone, Copy)]
+enum Onward {
+    /// Turning the right-hand way about unit `u` through `c`.
+    Turn { u: DVec3, c: DVec3 },
+    /// Sliding along unit `t`.
+    Slide(DVec3),
 }
 
 /// The arc a rest point follows in `y`'s frame: about the line through `c`
@@ -396,6 +430,9 @@ pub struct Watch {
     /// Per point, once asked: enclosed by the other part at the reference
     /// ([`Sheet::encloses`]), so that every face it crosses is a way out.
     embedded: Vec<std::sync::OnceLock<bool>>,
+    /// The point that last kept [`Watch::certified`] short: tried first next
+    /// time, so that a certificate that cannot be had costs one point.
+    hardest: std::sync::atomic::AtomicUsize,
 }
 
 /// The deepest crossing found: excess depth over the allowance (world units)
@@ -423,6 +460,7 @@ impl Watch {
             rest_map: *x_to_y,
             bulk,
             allowance,
+            hardest: std::sync::atomic::AtomicUsize::new(0),
         }
     }
 
@@ -506,6 +544,20 @@ impl Watch {
         tol: f64,
         reach: f64,
     ) -> Option<Deepest> {
+        self.deepest_above(mesh, sheet, x_to_y, path, [tol, reach], 0.0)
+    }
+
+    /// The same, counting only excesses over `floor`: points that cannot
+    /// beat it are not looked at.
+    pub fn deepest_above(
+        &self,
+        mesh: &TriMesh,
+        sheet: &Sheet,
+        x_to_y: &DAffine3,
+        path: Path,
+        [tol, reach]: [f64; 2],
+        floor: f64,
+    ) -> Option<Deepest> {
         let arc = match path {
             Path::Arc { turn, axis } => Arc::of(&(*x_to_y * self.rest_map.inverse()), turn, axis),
             Path::Line | Path::Chord => None,
@@ -522,17 +574,191 @@ impl Watch {
             // rested on the face). Points that cannot beat the deepest so far are
             // skipped, and no face farther than that bound is looked at.
             let moved = p.distance(self.rest[i]) + tol;
-            if moved - self.allowance[i] <= best.map_or(0.0, |b| b.excess) {
+            if moved - self.allowance[i] <= best.map_or(floor, |b| b.excess) {
                 continue;
             }
             let reach = reach.min(moved + tol);
             let d = self.point_depth(i, mesh, sheet, x_to_y, arc.as_ref(), tol, reach)
                 - self.allowance[i];
-            if d > best.map_or(0.0, |b| b.excess) {
+            if d > best.map_or(floor, |b| b.excess) {
                 best = Some(Deepest { excess: d, at: p });
             }
         }
         best
+    }
+
+    /// The side of the plane of a face (unit normal `n` through `a`) that point
+    /// `i` was on at rest, `d0` its signed distance then; `None` when the face
+    /// never counts against it.
+    fn rest_side(&self, i: usize, n: DVec3, a: DVec3, d0: f64, tol: f64) -> Option<f64> {
+        if d0.abs() > tol {
+            return Some(d0.signum());
+        }
+        if let Some(side) = self.material_side(i, n) {
+            // Resting on the face, its own material on one side of it; when
+            // the other part lies on that side too (two door fronts flush
+            // in one plane, a drawer along the inside of its carcass), the
+            // point leaves both moving off it, and enters both moving in.
+            let dy = n.dot(self.bulk[1] - a);
+            return (dy.abs() <= tol || dy.signum() != side).then_some(side);
+        }
+        // Resting on the face: its side is its own part's, when the two
+        // parts lie on opposite sides of the face (a door on its frame)
+        // or the face's part is flat in its plane (a door that is one
+        // sheet has no side of its own there). Both on one side (a
+        // drawer along the inside of its carcass, two coplanar drawer
+        // fronts) or its own part flat in it: no side to keep.
+        let (dx, dy) = (n.dot(self.bulk[0] - a), n.dot(self.bulk[1] - a));
+        (dx.abs() > tol && (dy.abs() <= tol || dx.signum() != dy.signum())).then_some(dx.signum())
+    }
+
+    /// How the points go on from `x_to_y` along `path`, per unit of the path's
+    /// own parameter; `None` at rest or when several joints moved.
+    fn onward(&self, x_to_y: &DAffine3, path: Path) -> Option<Onward> {
+        let m = *x_to_y * self.rest_map.inverse();
+        match path {
+            Path::Arc { turn, axis } => {
+                let arc = Arc::of(&m, turn, axis)?;
+                Some(Onward::Turn {
+                    u: arc.u * arc.psi.signum(),
+                    c: arc.c,
+                })
+            }
+            Path::Line => {
+                let identity = (m.matrix3 - glam::DMat3::IDENTITY)
+                    .abs()
+                    .to_cols_array()
+                    .iter()
+                    .all(|e| *e <= 1e-9);
+                let t = m.translation.try_normalize()?;
+                identity.then_some(Onward::Slide(t))
+            }
+            Path::Chord => None,
+        }
+    }
+
+    /// How far the points may go on along `path` from `x_to_y` (radians of a
+    /// turn, world units of a slide) with none deeper than its allowance plus
+    /// `tol` past `y`'s faces. A point's depth behind a face grows no faster
+    /// than it moves along that face's normal, so a point sliding along the
+    /// face it rests on (a drawer in its carcass, a knob turning on its panel)
+    /// keeps its depth however far it goes; faces farther than `radius` need
+    /// the point to move that far first. `reach` as in [`Watch::deepest`].
+    /// 0 when less than `need` can be certified.
+    #[allow(clippy::too_many_arguments)]
+    pub fn certified(
+        &self,
+        mesh: &TriMesh,
+        sheet: &Sheet,
+        x_to_y: &DAffine3,
+        path: Path,
+        tol: f64,
+        reach: f64,
+        [radius, need]: [f64; 2],
+    ) -> f64 {
+        let Some(onward) = self.onward(x_to_y, path) else {
+            return 0.0;
+        };
+        let arc = match path {
+            Path::Arc { turn, axis } => Arc::of(&(*x_to_y * self.rest_map.inverse()), turn, axis),
+            Path::Line | Path::Chord => None,
+        };
+        // Rounding of the depths compared (f32 meshes in large units).
+        let slack = 1e-6
+            * (f64::from(mesh.local_aabb().extents().max_element())
+                + x_to_y.translation.abs().max_element());
+        // A face counts only once the point is within `reach` of it, and its
+        // foot within a tolerance.
+        let free = radius - reach - tol - slack;
+        if free <= 0.0 {
+            return 0.0;
+        }
+        let mut best = f64::INFINITY;
+        let count = self.points.len();
+        let first = self.hardest.load(std::sync::atomic::Ordering::Relaxed) % count.max(1);
+        for i in (first..count).chain(0..first) {
+            if self.embedded[i].get() == Some(&true) {
+                continue;
+            }
+            let short = |hardest: &std::sync::atomic::AtomicUsize| {
+                hardest.store(i, std::sync::atomic::Ordering::Relaxed);
+                0.0
+            };
+            let p = x_to_y.transform_point3(self.points[i]);
+            // Per unit of the path: the point's velocity and a bound on how
+            // its direction turns (|p''| for a turn, 0 for a slide).
+            let (v, curve) = match onward {
+                Onward::Turn { u, c } => {
+                    let w = u.cross(p - c);
+                    (w, w.length())
+                }
+                Onward::Slide(t) => (t, 0.0),
+            };
+            let speed = v.length();
+            // Faces beyond `radius` only count once it moved past `free`.
+            let mut limit = if speed > 0.0 {
+                free / speed
+            } else {
+                f64::INFINITY
+            };
+            if limit < need {
+                return short(&self.hardest);
+            }
+            let lo = (p - radius).as_vec3();
+            let hi = (p + radius).as_vec3();
+            let threshold = self.allowance[i] + tol;
+            for f in mesh.bvh().intersect_aabb(&Aabb::new(lo, hi)) {
+                let f = f as usize;
+                let (n, a) = (sheet.normals[f], sheet.tris[f][0]);
+                if n == DVec3::ZERO {
+                    continue;
+                }
+                let Some(side0) = self.rest_side(i, n, a, n.dot(self.rest[i] - a), tol) else {
+                    continue;
+                };
+                let m = sheet.material[f];
+                if m != material::SHEET && side0 != f64::from(m) {
+                    continue;
+                }
+                // How far behind the face's plane it is now (negative: on its
+                // rest side), and what it may gain: it counts only past the
+                // threshold, and then at most as deep as it is behind.
+                let d = n.dot(p - a);
+                let behind = -side0 * d;
+                let margin = threshold - behind - slack;
+                if margin <= 0.0 {
+                    // Behind a face it went round, not through: it cannot count
+                    // while the point goes on (see `went_through`), nor once
+                    // back on its rest side.
+                    let d0 = n.dot(self.rest[i] - a);
+                    let (ends, resting) = ([self.rest[i], p], d0.abs() <= tol);
+                    if !sheet.went_through(f, ends, [d0, d], resting, arc.as_ref(), tol) {
+                        continue;
+                    }
+                    return short(&self.hardest);
+                }
+                // Gain after δ: g·sin δ + (1 − cos δ)·curve ≤ g·δ + 7/12·curve·δ²
+                // for δ ≤ ½ (|g| ≤ curve on a turn).
+                let g = -side0 * n.dot(v);
+                let k = 7.0 / 6.0 * curve;
+                let delta = if k > 0.0 {
+                    (-g + (g * g + 2.0 * k * margin).sqrt()) / k
+                } else if g > 0.0 {
+                    margin / g
+                } else {
+                    f64::INFINITY
+                };
+                limit = limit.min(delta);
+                if limit < need {
+                    return short(&self.hardest);
+                }
+            }
+            if matches!(onward, Onward::Turn { .. }) {
+                limit = limit.min(0.5);
+            }
+            best = best.min(limit);
+        }
+        if best.is_finite() { best } else { 0.0 }
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -574,30 +800,8 @@ impl Watch {
             }
             let d0 = n.dot(p0 - a);
             let resting = d0.abs() <= tol;
-            let side0 = if !resting {
-                d0.signum()
-            } else if let Some(side) = self.material_side(i, n) {
-                // Resting on the face, its own material on one side of it; when
-                // the other part lies on that side too (two door fronts flush
-                // in one plane, a drawer along the inside of its carcass), the
-                // point leaves both moving off it, and enters both moving in.
-                let dy = n.dot(self.bulk[1] - a);
-                if dy.abs() > tol && dy.signum() == side {
-                    continue;
-                }
-                side
-            } else {
-                // Resting on the face: its side is its own part's, when the two
-                // parts lie on opposite sides of the face (a door on its frame)
-                // or the face's part is flat in its plane (a door that is one
-                // sheet has no side of its own there). Both on one side (a
-                // drawer along the inside of its carcass, two coplanar drawer
-                // fronts) or its own part flat in it: no side to keep.
-                let (dx, dy) = (n.dot(self.bulk[0] - a), n.dot(self.bulk[1] - a));
-                if dx.abs() <= tol || (dy.abs() > tol && dx.signum() == dy.signum()) {
-                    continue;
-                }
-                dx.signum()
+            let Some(side0) = self.rest_side(i, n, a, d0, tol) else {
+                continue;
             };
             // Into the material of a solid, or through a sheet; a point
             // leaving a solid (a door's lip embedded in its frame at rest)
@@ -606,18 +810,10 @@ impl Watch {
             if d.signum() == side0 || (m != material::SHEET && side0 != f64::from(m)) {
                 continue;
             }
-            // Where it went through the plane: at rest for a point resting on
-            // it, else the last meeting of its path with the plane.
-            let through = if resting {
-                p0
-            } else {
-                arc.and_then(|arc| arc.last_crossing(p0, n, a))
-                    .unwrap_or_else(|| p0 + (p - p0) * (d0 / (d0 - d)))
-            };
             // Gone through `f`, and still behind the sheet: its foot on `f`'s
             // plane lies on the sheet (on `f` or a coplanar neighbour), not
             // past its rim.
-            if sheet.within(f, through - n.dot(through - a) * n, tol, tol)
+            if sheet.went_through(f, [p0, p], [d0, d], resting, arc, tol)
                 && on_surface(mesh, p - d * n, tol)
             {
                 if *self.embedded[i].get_or_init(|| sheet.encloses(p0)) {
@@ -731,14 +927,14 @@ impl SheetPair {
     /// The deepest excess crossing either way with `a` and `b` at `pa`, `pb`
     /// (world units), `a` having moved along `path` relative to `b` (an arc's
     /// axis in world coordinates), looking `reach` past the deepest allowance;
-    /// the point in world coordinates.
+    /// the point in world coordinates. Only excesses over `floor` count.
     pub fn deepest(
         &self,
         pa: &DAffine3,
         pb: &DAffine3,
         path: Path,
-        tol: f64,
-        reach: f64,
+        [tol, reach]: [f64; 2],
+        floor: f64,
     ) -> Option<Deepest> {
         let a_to_b = pb.inverse() * *pa;
         let b_to_a = a_to_b.inverse();
@@ -748,13 +944,42 @@ impl SheetPair {
             let (mesh, sheet) = &self.sheets[k];
             let r = reach + w.max_allowance();
             let seen = path.seen_by([1.0, -1.0][k], &frame.inverse());
-            if let Some(d) = w.deepest(mesh, sheet, t, seen, tol, r)
-                && d.excess > best.map_or(0.0, |b| b.excess)
+            let above = best.map_or(floor, |b| b.excess);
+            if let Some(d) = w.deepest_above(mesh, sheet, t, seen, [tol, r], above)
+                && d.excess > above
             {
                 best = Some(Deepest {
                     excess: d.excess,
                     at: frame.transform_point3(d.at),
                 });
+            }
+        }
+        best
+    }
+
+    /// How far (radians of a turn, world units of a slide) `a` may go on
+    /// along `path` from `pa`, `pb` with no point either way deeper than its
+    /// allowance plus `tol` ([`Watch::certified`]); 0 when less than `need`.
+    pub fn certified(
+        &self,
+        pa: &DAffine3,
+        pb: &DAffine3,
+        path: Path,
+        tol: f64,
+        reach: f64,
+        [radius, need]: [f64; 2],
+    ) -> f64 {
+        let a_to_b = pb.inverse() * *pa;
+        let b_to_a = a_to_b.inverse();
+        let mut best = f64::INFINITY;
+        for (k, (t, frame)) in [(a_to_b, pb), (b_to_a, pa)].iter().enumerate() {
+            let w = &self.watches[k];
+            let (mesh, sheet) = &self.sheets[k];
+            let r = reach + w.max_allowance();
+            let seen = path.seen_by([1.0, -1.0][k], &frame.inverse());
+            best = best.min(w.certified(mesh, sheet, t, seen, tol, r, [radius + r, need]));
+            if best <= 0.0 {
+                return 0.0;
             }
         }
         best
@@ -874,6 +1099,118 @@ mod tests {
             w.deepest(&sheet_mesh, &sheet, &beside, Path::Line, 1e-3, 1.0)
                 .is_none()
         );
+    }
+
+    /// Points on the 0.6 × 0.3 flap standing on the unit sheet along y = 0.5,
+    /// hinged on its bottom edge (the x axis through (0, 0.5, 0)).
+    fn flap_on_the_unit_sheet() -> (Watch, DAffine3) {
+        let mut points = Vec::new();
+        for i in 0..=12 {
+            for k in 0..=6 {
+                points.push(DVec3::new(0.2 + 0.05 * i as f64, 0.5, 0.05 * k as f64));
+            }
+        }
+        let bulk = [DVec3::new(0.5, 0.5, 0.15), DVec3::new(0.5, 0.5, 0.0)];
+        let w = Watch::new(points, &DAffine3::IDENTITY, bulk);
+        let hinge = DAffine3::from_translation(DVec3::new(0.0, 0.5, 0.0));
+        (w, hinge)
+    }
+
+    #[test]
+    fn a_certified_turn_never_crosses_and_a_slide_along_the_sheet_goes_as_far_as_it_looks() {
+        let sheet_mesh = unit_sheet();
+        let sheet = Sheet::new(&sheet_mesh);
+        let (w, hinge) = flap_on_the_unit_sheet();
+        let (tol, reach) = (1e-3, 5e-3);
+        let about_x = |q: f64| hinge * DAffine3::from_rotation_x(q) * hinge.inverse();
+        let excess = |q: f64| {
+            let path = Path::Arc {
+                turn: q,
+                axis: DVec3::X,
+            };
+            w.deepest(&sheet_mesh, &sheet, &about_x(q), path, tol, reach)
+                .map_or(0.0, |d| d.excess)
+        };
+        // Folding down onto the sheet: the top edge (0.3 from the hinge) lies in
+        // it at π/2 and is a tolerance through it at π/2 + asin(tol / 0.3).
+        let through = std::f64::consts::FRAC_PI_2 + (tol / 0.3).asin();
+        let mut certified_far = 0;
+        for i in 0..60 {
+            let q = 0.02 + 1.5 * i as f64 / 60.0;
+            let path = Path::Arc {
+                turn: q,
+                axis: DVec3::X,
+            };
+            let delta = w.certified(
+                &sheet_mesh,
+                &sheet,
+                &about_x(q),
+                path,
+                tol,
+                reach,
+                [0.2, 0.0],
+            );
+            assert!(
+                q + delta <= through + 1e-9,
+                "certified past the crossing from {q}: {delta}"
+            );
+            for k in 1..=40 {
+                let at = q + delta * k as f64 / 40.0;
+                assert!(
+                    excess(at) <= tol,
+                    "certified from {q} by {delta}, {} at {at}",
+                    excess(at)
+                );
+            }
+            if q + delta >= 1.2 && q < 1.0 {
+                certified_far += 1;
+            }
+        }
+        assert!(
+            certified_far > 0,
+            "no certificate reached far from the sheet"
+        );
+        assert!(excess(through + 1e-3) > tol);
+        // Sliding along the sheet the flap's bottom edge rests on: nothing deeper
+        // however far, so the certificate is what the radius allows; tilted into
+        // the sheet by 1 %, a tolerance of sinking is 0.1 of sliding.
+        let slide = |t: DVec3| DAffine3::from_translation(t);
+        let along = w.certified(
+            &sheet_mesh,
+            &sheet,
+            &slide(DVec3::new(0.01, 0.0, 0.0)),
+            Path::Line,
+            tol,
+            reach,
+            [0.3, 0.0],
+        );
+        assert!((along - (0.3 - reach - tol)).abs() < 1e-5, "{along}");
+        let down = DVec3::new(1.0, 0.0, -0.01).normalize();
+        let tilted = w.certified(
+            &sheet_mesh,
+            &sheet,
+            &slide(0.01 * down),
+            Path::Line,
+            tol,
+            reach,
+            [0.3, 0.0],
+        );
+        let sunk = 0.01 * 0.01 / down.length();
+        assert!(
+            (tilted * 0.01 / down.length() - (tol - sunk)).abs() < 1e-5,
+            "{tilted}"
+        );
+        // Asking for more than can be had gives nothing.
+        let short = w.certified(
+            &sheet_mesh,
+            &sheet,
+            &slide(0.01 * down),
+            Path::Line,
+            tol,
+            reach,
+            [0.3, 0.2],
+        );
+        assert_eq!(short, 0.0);
     }
 
     #[test]

@@ -787,6 +787,8 @@ struct Bounds {
     floor: f64,
     cap: f64,
     per_unit: f64,
+    /// The sweep moves away from the reference from here.
+    away: bool,
 }
 
 impl JointContext<'_> {
@@ -1078,7 +1080,12 @@ impl JointContext<'_> {
         let tol = self.tol_w as f64;
         let mut best = (0.0, None);
         for &k in sheets {
-            if let Some(d) = self.world.sheet_depth(k, tol, reach)
+            // Bands farther apart than any point can be past a face.
+            let apart = self.world.sheet_gap(k) - reach - self.world.sheet_pairs[k].max_allowance();
+            if apart > tol {
+                continue;
+            }
+            if let Some(d) = self.world.sheet_depth(k, [tol, reach], best.0)
                 && d.excess > best.0
             {
                 let sp = &self.world.sheet_pairs[k];
@@ -1087,7 +1094,7 @@ impl JointContext<'_> {
         }
         if let Some((sp, from, dir)) = extra
             && (q - from) * dir > 0.0
-            && let Some(d) = self.world.loose_sheet_depth(sp, tol, reach)
+            && let Some(d) = self.world.loose_sheet_depth(sp, [tol, reach], best.0)
             && d.excess > best.0
         {
             best = (d.excess, Some((sp.a, sp.b, d.at)));
@@ -1567,6 +1574,7 @@ impl JointContext<'_> {
                         floor: USEFUL_CLEARANCE_STEPS * step,
                         cap: left,
                         per_unit,
+                        away: (last_free - self.reference[ji]) * dir > 0.0,
                     };
                     certificates[i] = self.certify(p, &c, last_free, samples, motions, bounds);
                 }
@@ -1670,6 +1678,11 @@ impl JointContext<'_> {
                     .count() as f64;
                 let gap = self.world.sheet_gap(sheet) - self.sheet_reach() - sp.max_allowance();
                 let travel = gap * bounds.per_unit / movers.max(1.0);
+                let travel = if travel >= bounds.floor {
+                    travel
+                } else {
+                    self.sheet_onward(sheet, target, motions, bounds)
+                };
                 if travel >= bounds.floor {
                     travel.min(bounds.cap.max(bounds.floor))
                 } else {
@@ -1701,6 +1714,47 @@ impl JointContext<'_> {
         }
     }
 
+    /// Joint travel over which sheet pair `sheet`, in contact, cannot fire as
+    /// its points go on moving the way they move now (sliding along the faces
+    /// they rest on costs no depth), trying to prove `target`. Only while the
+    /// sweep moves away from the reference, with one link of the pair moved
+    /// by the swept joint alone: the motion is then one turn or one slide.
+    fn sheet_onward(
+        &self,
+        sheet: usize,
+        target: f64,
+        motions: &HashMap<usize, Motion>,
+        bounds: Bounds,
+    ) -> f64 {
+        if !bounds.away {
+            return 0.0;
+        }
+        let sp = &self.world.sheet_pairs[sheet];
+        let movers: Vec<&Motion> = [sp.a, sp.b].iter().filter_map(|l| motions.get(l)).collect();
+        let [mover] = movers.as_slice() else {
+            return 0.0;
+        };
+        let [joint] = mover.chain.as_slice() else {
+            return 0.0;
+        };
+        if joint.gain != 1.0 {
+            return 0.0;
+        }
+        let per_path_unit = if joint.rotational {
+            1.0
+        } else {
+            1.0 / mover.unit
+        };
+        // A little past the target, which the rounding slack would otherwise eat.
+        let radius = 1.01 * target / bounds.per_unit;
+        let reach = self.sheet_reach();
+        let need = bounds.floor / per_path_unit;
+        let tol = self.tol_w as f64;
+        self.world
+            .sheet_certified(sheet, tol, reach, [radius, need])
+            * per_path_unit
+    }
+
     /// How far past its allowance a watched point is looked for: a point can
     /// move at most a step between samples, so a crossing is seen before it
     /// gets deeper than the tolerance plus a step.
@@ -1727,8 +1781,8 @@ impl JointContext<'_> {
                 },
                 ProbeKind::Sheet { sheet } => self
                     .world
-                    .sheet_depth(sheet, tol as f64, reach)
-                    .is_some_and(|d| d.excess > tol as f64),
+                    .sheet_depth(sheet, [tol as f64, reach], tol as f64)
+                    .is_some(),
             };
             if hit {
                 return Some(Hit { test: p.pair });
@@ -1749,8 +1803,9 @@ impl JointContext<'_> {
                 .contact_point(a, Variant::Plain, b, Variant::Plain),
             PairTest::Sheet(_, _, k) => {
                 let reach = self.sheet_reach();
-                match self.world.sheet_depth(k, self.tol_w as f64, reach) {
-                    Some(d) if d.excess > self.tol_w as f64 => {
+                let tol = self.tol_w as f64;
+                match self.world.sheet_depth(k, [tol, reach], tol) {
+                    Some(d) => {
                         let s = self.world.scale;
                         Some([d.at.x / s, d.at.y / s, d.at.z / s])
                     }

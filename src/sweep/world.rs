@@ -340,17 +340,12 @@ impl World {
     pub fn loose_sheet_depth(
         &self,
         sp: &super::depth::SheetPair,
-        tol: f64,
-        reach: f64,
+        [tol, reach]: [f64; 2],
+        floor: f64,
     ) -> Option<super::depth::Deepest> {
         let (pa, pb) = (self.poses64[sp.a]?, self.poses64[sp.b]?);
-        sp.deepest(
-            &pa,
-            &pb,
-            self.path_since(sp.a, sp.b, &sp.rest_values),
-            tol,
-            reach,
-        )
+        let path = self.path_since(sp.a, sp.b, &sp.rest_values);
+        sp.deepest(&pa, &pb, path, [tol, reach], floor)
     }
 
     /// Measures the open-shell rest pair `a`–`b` by depth at the current poses:
@@ -380,9 +375,29 @@ impl World {
 
     /// The deepest excess crossing of sheet pair `i` at the last poses, in world
     /// units and coordinates, looking `reach` past each point's allowance.
-    pub fn sheet_depth(&mut self, i: usize, tol: f64, reach: f64) -> Option<super::depth::Deepest> {
+    pub fn sheet_depth(
+        &mut self,
+        i: usize,
+        tol_reach: [f64; 2],
+        floor: f64,
+    ) -> Option<super::depth::Deepest> {
         self.pair_tests += 1;
-        self.loose_sheet_depth(self.sheet_pairs.get(i)?, tol, reach)
+        self.loose_sheet_depth(self.sheet_pairs.get(i)?, tol_reach, floor)
+    }
+
+    /// How far (radians of a turn, world units of a slide) the one joint
+    /// moving sheet pair `i` may go on from the current poses with no point
+    /// deeper than its allowance plus `tol`, or 0 when less than `need`
+    /// ([`super::depth::SheetPair::certified`]).
+    pub fn sheet_certified(&self, i: usize, tol: f64, reach: f64, [radius, need]: [f64; 2]) -> f64 {
+        let Some(sp) = self.sheet_pairs.get(i) else {
+            return 0.0;
+        };
+        let (Some(pa), Some(pb)) = (self.poses64[sp.a], self.poses64[sp.b]) else {
+            return 0.0;
+        };
+        let path = self.path_since(sp.a, sp.b, &sp.rest_values);
+        sp.certified(&pa, &pb, path, tol, reach, [radius, need])
     }
 
     /// Distance between the world boxes of sheet pair `i`'s two bands.
