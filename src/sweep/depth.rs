@@ -46,6 +46,10 @@ pub const FOLD_ANGLE_DEG: f64 = 20.0;
 /// between the panels of a soup).
 pub const ENCLOSURE_MISSES: usize = 2;
 
+/// Relative rounding of f32 mesh coordinates carried in f64: how far past a
+/// smooth edge a point on it may seem to lie.
+const ROUNDING: f64 = 1e-6;
+
 /// Most watched points per side of a pair; denser sampling is spread evenly.
 pub const MAX_POINTS: usize = 1024;
 
@@ -126,10 +130,20 @@ impl Sheet {
             .map(|(i, c)| {
                 std::array::from_fn(|k| {
                     let (a, b) = (c[k], c[(k + 1) % 3]);
+                    let t = &tris[i];
+                    let inward = normals[i].cross(t[(k + 1) % 3] - t[k]);
                     let continued = edges[&(a.min(b), a.max(b))].iter().any(|&j| {
                         let j = j as usize;
+                        // Beyond the edge: a soup face lying over this one on the
+                        // same side continues nothing past it.
+                        let far = (0..3).any(|m| {
+                            corner_ids[j][m] != a
+                                && corner_ids[j][m] != b
+                                && inward.dot(tris[j][m] - t[k]) < 0.0
+                        });
                         // The face's own twin (a double-sided sheet) continues nothing.
                         j != i
+                            && far
                             && sorted(&corner_ids[j]) != sorted(c)
                             && normals[j].dot(normals[i]).abs() >= cos_fold
                     });
@@ -232,7 +246,11 @@ impl Sheet {
             arc.and_then(|arc| arc.last_crossing(p0, n, a))
                 .unwrap_or_else(|| p0 + (p - p0) * (d0 / (d0 - d)))
         };
-        self.within(f, through - n.dot(through - a) * n, tol, tol)
+        // Past a smooth edge only by rounding: the face beyond takes over, and
+        // its own rims hold there (a tolerance of slack let a point on the rim
+        // of a split rectangle count as through the half next to it).
+        let foot = through - n.dot(through - a) * n;
+        self.within(f, foot, tol, ROUNDING * foot.abs().max_element())
     }
 
     /// Whether the projection of `p` onto face `f`'s plane lies in the face, at
@@ -1211,6 +1229,52 @@ mod tests {
             [0.3, 0.2],
         );
         assert_eq!(short, 0.0);
+    }
+
+    #[test]
+    fn only_a_face_beyond_an_edge_makes_it_smooth_not_one_lying_over_the_same_side() {
+        // Face 0 above the x axis; a second face shares that edge either on the
+        // same side (a soup face lying over it) or beyond it (a continuation).
+        let sheet_with = |third: [f64; 3]| {
+            let v: Vec<Vec3> = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], third]
+                .iter()
+                .map(|p| DVec3::from(*p).as_vec3())
+                .collect();
+            Sheet::new(&TriMesh::new(v, vec![[0, 1, 2], [1, 0, 3]]).unwrap())
+        };
+        let just_past = DVec3::new(0.5, -5e-4, 0.0);
+        let over = sheet_with([0.5, 0.5, 0.0]);
+        assert!(!over.within(0, just_past, 1e-3, 1e-3), "a rim, not smooth");
+        let beyond = sheet_with([0.5, -0.5, 0.0]);
+        assert!(
+            beyond.within(0, just_past, 1e-3, 1e-3),
+            "smooth into the next face"
+        );
+    }
+
+    #[test]
+    fn a_point_going_down_the_rim_of_a_split_rectangle_has_not_gone_through_either_half() {
+        // The 2 × 1 rectangle in z = 0 split along its diagonal (0, 0)–(2, 1); a
+        // point goes straight down its top rim y = 1, a tolerance's tenth from
+        // the diagonal and twice a tolerance from the corner.
+        let v: Vec<Vec3> = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]
+            .map(|[x, y]| Vec3::new(x, y, 0.0))
+            .to_vec();
+        let mesh = TriMesh::new(v, vec![[0, 1, 2], [0, 2, 3]]).unwrap();
+        let sheet = Sheet::new(&mesh);
+        let tol = 1e-3;
+        let depth = |x: f64, y: f64| {
+            let bulk = [DVec3::new(x, y, 0.2), DVec3::new(1.0, 0.5, -0.1)];
+            let w = Watch::new(vec![DVec3::new(x, y, 0.1)], &DAffine3::IDENTITY, bulk);
+            let down = DAffine3::from_translation(DVec3::new(0.0, 0.0, -0.4));
+            w.deepest(&mesh, &sheet, &down, Path::Line, tol, 1.0)
+                .map_or(0.0, |d| d.excess)
+        };
+        assert_eq!(depth(1.998, 1.0), 0.0);
+        // Through the middle of either half, and across the diagonal itself.
+        assert!((depth(1.5, 0.25) - 0.3).abs() < 1e-9);
+        assert!((depth(0.5, 0.75) - 0.3).abs() < 1e-9);
+        assert!((depth(1.0, 0.5) - 0.3).abs() < 1e-9);
     }
 
     #[test]
