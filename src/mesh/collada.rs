@@ -3,7 +3,7 @@
 //! Reads `library_geometries` meshes (triangles, polylist, polygons, trifans,
 //! tristrips), places them through the chosen visual scene's node hierarchy,
 //! then converts to metres (`<unit meter>`) and to Z up (`<up_axis>`).
-use super::{LoadedMesh, MeshError, TriMesh};
+use super::{Budget, LoadedMesh, MeshError, TriMesh};
 use glam::{Affine3A, Mat3, Mat4, Vec3};
 use roxmltree::{Document, Node};
 use std::collections::HashMap;
@@ -12,7 +12,7 @@ use std::path::Path;
 /// `instance_node` can form cycles in a broken file; real scenes are a few levels deep.
 const MAX_DEPTH: usize = 64;
 
-pub fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
+pub fn load(bytes: &[u8], path: &Path, budget: Budget) -> Result<LoadedMesh, MeshError> {
     let text = std::str::from_utf8(bytes)
         .map_err(|e| MeshError::malformed(path, None, format!("not UTF-8 text: {e}")))?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -41,19 +41,24 @@ pub fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
             ),
         ));
     }
-    Reader::new(&doc, path).read()
+    Reader::new(&doc, path, budget).read()
 }
 
 struct Reader<'a, 'input> {
     doc: &'a Document<'input>,
     path: &'a Path,
+    /// Checked before every append: instancing can place one geometry millions of
+    /// times from a few lines (`instance_node` twice per level, 20 levels deep).
+    budget: Budget<'a>,
+    /// Nodes placed so far, against [`super::MAX_PLACEMENTS`].
+    placements: usize,
     ids: HashMap<&'a str, Node<'a, 'input>>,
     geometries: HashMap<&'a str, TriMesh>,
     notes: Vec<String>,
 }
 
 impl<'a, 'input> Reader<'a, 'input> {
-    fn new(doc: &'a Document<'input>, path: &'a Path) -> Self {
+    fn new(doc: &'a Document<'input>, path: &'a Path, budget: Budget<'a>) -> Self {
         let ids = doc
             .descendants()
             .filter_map(|n| Some((n.attribute("id")?, n)))
@@ -61,6 +66,8 @@ impl<'a, 'input> Reader<'a, 'input> {
         Reader {
             doc,
             path,
+            budget,
+            placements: 0,
             ids,
             geometries: HashMap::new(),
             notes: Vec::new(),
@@ -85,7 +92,10 @@ impl<'a, 'input> Reader<'a, 'input> {
                     })
                     .collect();
                 for g in geometries {
-                    mesh.append(&self.geometry(g)?);
+                    let geometry = self.geometry(g)?;
+                    self.budget
+                        .admit(mesh.triangle_count() + geometry.triangle_count())?;
+                    mesh.append(&geometry);
                 }
             }
         }
@@ -151,6 +161,16 @@ impl<'a, 'input> Reader<'a, 'input> {
                 "node hierarchy deeper than 64 levels (instance_node cycle?)",
             ));
         }
+        self.placements += 1;
+        if self.placements > super::MAX_PLACEMENTS {
+            return Err(self.error(
+                node,
+                &format!(
+                    "the scene places more than {} nodes (instance_node reused at every level?)",
+                    super::MAX_PLACEMENTS
+                ),
+            ));
+        }
         let world = parent * self.local_transform(node)?;
         for child in node.children().filter(Node::is_element) {
             match child.tag_name().name() {
@@ -162,7 +182,7 @@ impl<'a, 'input> Reader<'a, 'input> {
                 "instance_geometry" => {
                     let g = self.resolve(child, "instance_geometry")?;
                     let mesh = self.geometry(g)?;
-                    append_transformed(out, &mesh, &world);
+                    self.append_transformed(out, &mesh, &world)?;
                 }
                 "instance_controller" => self.place_controller(child, &world, out)?,
                 _ => {}
@@ -192,8 +212,7 @@ impl<'a, 'input> Reader<'a, 'input> {
             None => Affine3A::IDENTITY,
         };
         let mesh = self.geometry(geometry)?;
-        append_transformed(out, &mesh, &(*world * bind));
-        Ok(())
+        self.append_transformed(out, &mesh, &(*world * bind))
     }
 
     /// The node's transform elements composed in document order.
@@ -262,7 +281,10 @@ impl<'a, 'input> Reader<'a, 'input> {
         }
         let mut mesh = TriMesh::default();
         for m in children(g, "mesh") {
-            mesh.append(&self.mesh(m)?);
+            let part = self.mesh(m)?;
+            self.budget
+                .admit(mesh.triangle_count() + part.triangle_count())?;
+            mesh.append(&part);
         }
         if children(g, "mesh").next().is_none() {
             let kind = g
@@ -321,6 +343,7 @@ impl<'a, 'input> Reader<'a, 'input> {
                     &format!("vertex index {bad} out of range ({count} positions)"),
                 ));
             }
+            self.budget.admit(triangles.len() + polygons.len())?;
             triangles.extend(polygons.into_iter().map(|t| [t[0], t[1], t[2]]));
         }
         Ok(TriMesh {
@@ -483,22 +506,31 @@ impl<'a, 'input> Reader<'a, 'input> {
             .ok_or_else(|| self.error(instance, &format!("<{what}> target {url:?} not found")))
     }
 
+    /// Appends `mesh` placed by `transform`, within the budget; a mirroring
+    /// transform reverses the winding, so corners are swapped to keep faces
+    /// pointing outward.
+    fn append_transformed(
+        &self,
+        out: &mut TriMesh,
+        mesh: &TriMesh,
+        transform: &Affine3A,
+    ) -> Result<(), MeshError> {
+        self.budget
+            .admit(out.triangle_count() + mesh.triangle_count())?;
+        let mut placed = mesh.transformed(transform);
+        if Mat3::from(transform.matrix3).determinant() < 0.0 {
+            for t in &mut placed.triangles {
+                t.swap(1, 2);
+            }
+        }
+        out.append(&placed);
+        Ok(())
+    }
+
     fn error(&self, node: Node, reason: &str) -> MeshError {
         let line = self.doc.text_pos_at(node.range().start).row as usize;
         MeshError::malformed(self.path, Some(line), reason.to_string())
     }
-}
-
-/// Appends `mesh` placed by `transform`; a mirroring transform reverses the
-/// winding, so corners are swapped to keep faces pointing outward.
-fn append_transformed(out: &mut TriMesh, mesh: &TriMesh, transform: &Affine3A) {
-    let mut placed = mesh.transformed(transform);
-    if Mat3::from(transform.matrix3).determinant() < 0.0 {
-        for t in &mut placed.triangles {
-            t.swap(1, 2);
-        }
-    }
-    out.append(&placed);
 }
 
 fn fan(poly: &[u32], out: &mut Vec<[u32; 3]>) {
@@ -564,7 +596,8 @@ mod tests {
 </mesh></geometry></library_geometries>"##;
 
     fn load_str(s: &str) -> Result<LoadedMesh, MeshError> {
-        load(s.as_bytes(), Path::new("t.dae"))
+        let path = Path::new("t.dae");
+        load(s.as_bytes(), path, Budget::unlimited(path))
     }
 
     #[test]
@@ -662,6 +695,7 @@ mod tests {
         );
         let e = load_str(&dae(&QUAD.replace("count=\"4\"", "count=\"5\""), "")).unwrap_err();
         assert!(matches!(e.kind, MeshErrorKind::Malformed { .. }), "{e}");
-        assert!(load(&[0xff, 0xfe, 0], Path::new("t.dae")).is_err());
+        let path = Path::new("t.dae");
+        assert!(load(&[0xff, 0xfe, 0], path, Budget::unlimited(path)).is_err());
     }
 }

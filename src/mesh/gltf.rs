@@ -9,7 +9,7 @@
 //! what real assets are authored for. The shared Habitat fridge proves it: its
 //! GLB visuals agree with its collision boxes to 0.1–0.9 mm as they are, and are
 //! 0.36–1.56 m off after a Y→Z turn (tests/mesh_formats.rs pins this).
-use super::{LoadedMesh, MeshError, MeshErrorKind, TriMesh};
+use super::{Budget, LoadedMesh, MeshError, MeshErrorKind, TriMesh};
 use glam::{Affine3A, Mat3, Mat4, Vec3};
 use gltf::accessor::{DataType, Dimensions};
 use gltf::mesh::Mode;
@@ -20,7 +20,7 @@ const MAX_DEPTH: usize = 64;
 /// Compression extensions whose data we cannot decode without extra dependencies.
 const COMPRESSION: [&str; 2] = ["KHR_draco_mesh_compression", "EXT_meshopt_compression"];
 
-pub fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
+pub fn load(bytes: &[u8], path: &Path, budget: Budget) -> Result<LoadedMesh, MeshError> {
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(MeshError::malformed(path, None, "empty file"));
     }
@@ -49,6 +49,8 @@ pub fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
     let buffers = load_buffers(&document, blob, path)?;
     let mut reader = SceneReader {
         path,
+        budget,
+        placements: 0,
         buffers: &buffers,
         mesh: TriMesh::default(),
         notes: Vec::new(),
@@ -291,6 +293,11 @@ fn decode_base64(text: &str) -> Option<Vec<u8>> {
 
 struct SceneReader<'a> {
     path: &'a Path,
+    /// Checked before each primitive's triangles are assembled: nodes can list one
+    /// child many times, so a few lines place one mesh millions of times.
+    budget: Budget<'a>,
+    /// Nodes placed so far, against [`super::MAX_PLACEMENTS`].
+    placements: usize,
     buffers: &'a [Vec<u8>],
     mesh: TriMesh,
     notes: Vec<String>,
@@ -300,6 +307,13 @@ impl SceneReader<'_> {
     fn node(&mut self, node: gltf::Node, parent: Affine3A, depth: usize) -> Result<(), MeshError> {
         if depth > MAX_DEPTH {
             return Err(self.malformed("node hierarchy deeper than 64 levels (cycle?)".into()));
+        }
+        self.placements += 1;
+        if self.placements > super::MAX_PLACEMENTS {
+            return Err(self.malformed(format!(
+                "the scene places more than {} nodes (a node listed as a child more than once?)",
+                super::MAX_PLACEMENTS
+            )));
         }
         let local = Mat4::from_cols_array_2d(&node.transform().matrix());
         let world = parent * Affine3A::from_mat4(local);
@@ -343,6 +357,11 @@ impl SceneReader<'_> {
                 positions.len()
             )));
         }
+        let count = match mode {
+            Mode::Triangles => indices.len() / 3,
+            _ => indices.len().saturating_sub(2),
+        };
+        self.budget.admit(self.mesh.triangle_count() + count)?;
         let mut triangles = assemble(mode, &indices);
         // A mirroring node transform turns faces inside out; the glTF spec says to flip them back.
         if Mat3::from(world.matrix3).determinant() < 0.0 {
@@ -516,7 +535,7 @@ mod tests {
             b"{",
             b"   ",
         ] {
-            let e = load(bytes, p).unwrap_err();
+            let e = load(bytes, p, Budget::unlimited(p)).unwrap_err();
             assert!(matches!(e.kind, MeshErrorKind::Malformed { .. }), "{e}");
         }
     }

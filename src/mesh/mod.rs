@@ -163,6 +163,12 @@ pub enum MeshErrorKind {
         line: Option<usize>,
         reason: String,
     },
+    /// Decoding stopped once the file's triangles passed `max` (what `--max-triangles`
+    /// left for it); `read` is the count at that point, over `max`.
+    OverBudget {
+        read: usize,
+        max: usize,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -183,6 +189,9 @@ impl fmt::Display for MeshError {
                 reason,
             } => write!(f, "{p}:{l}: {reason}"),
             MeshErrorKind::Malformed { line: None, reason } => write!(f, "{p}: {reason}"),
+            MeshErrorKind::OverBudget { max, .. } => {
+                write!(f, "{p}: more than {max} triangles; reading stopped there")
+            }
         }
     }
 }
@@ -213,8 +222,53 @@ pub fn x_up_to_z_up() -> Affine3A {
     Affine3A::from_cols(Vec3A::Z, Vec3A::Y, -Vec3A::X, Vec3A::ZERO)
 }
 
+/// Node placements one scene may make (glTF nodes, COLLADA nodes and instances).
+/// A node listed twice as a child at each of 64 levels is 2^64 placements of
+/// nothing: no triangle budget stops that, this does. Real scenes place hundreds.
+pub(crate) const MAX_PLACEMENTS: usize = 1 << 18;
+
+/// How many triangles one decoder may produce. Checked before the triangles are
+/// stored, so a file that passes it costs about the budget, whatever it claims.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Budget<'p> {
+    path: &'p Path,
+    max: usize,
+}
+
+impl<'p> Budget<'p> {
+    /// No limit (unit tests of the decoders).
+    #[cfg(test)]
+    pub(crate) fn unlimited(path: &'p Path) -> Budget<'p> {
+        Budget {
+            path,
+            max: usize::MAX,
+        }
+    }
+
+    /// `Err(OverBudget)` when a mesh of `count` triangles would pass the budget.
+    pub(crate) fn admit(&self, count: usize) -> Result<(), MeshError> {
+        if count <= self.max {
+            return Ok(());
+        }
+        Err(MeshError {
+            path: self.path.to_path_buf(),
+            kind: MeshErrorKind::OverBudget {
+                read: count,
+                max: self.max,
+            },
+        })
+    }
+}
+
 /// Reads and decodes a mesh file. Never panics on malformed input.
 pub fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
+    load_within(path, usize::MAX)
+}
+
+/// [`load`], stopping with [`MeshErrorKind::OverBudget`] as soon as the mesh
+/// passes `max_triangles`; a binary STL over it is refused from its header,
+/// before the file is read.
+pub fn load_within(path: &Path, max_triangles: usize) -> Result<LoadedMesh, MeshError> {
     let format = MeshFormat::from_path(path).ok_or_else(|| MeshError {
         path: path.to_path_buf(),
         kind: MeshErrorKind::Unsupported(format!(
@@ -224,15 +278,23 @@ pub fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
                 .unwrap_or_default()
         )),
     })?;
-    let bytes = std::fs::read(path).map_err(|e| MeshError {
+    let unreadable = |e: std::io::Error| MeshError {
         path: path.to_path_buf(),
         kind: if e.kind() == std::io::ErrorKind::NotFound {
             MeshErrorKind::NotFound
         } else {
             MeshErrorKind::Unreadable(e.to_string())
         },
-    })?;
-    load_bytes(&bytes, format, path)
+    };
+    let budget = Budget {
+        path,
+        max: max_triangles,
+    };
+    if format == MeshFormat::Stl {
+        stl::admit_from_header(path, budget).map_err(unreadable)??;
+    }
+    let bytes = std::fs::read(path).map_err(unreadable)?;
+    load_bytes_within(&bytes, format, path, max_triangles)
 }
 
 /// Other files the geometry of the mesh at `path` is read from: a `.gltf`'s
@@ -247,10 +309,24 @@ pub fn geometry_side_files(bytes: &[u8], format: MeshFormat, path: &Path) -> Vec
 /// Decodes mesh bytes; `path` names the file in errors and locates side files
 /// (.mtl, external glTF buffers).
 pub fn load_bytes(bytes: &[u8], format: MeshFormat, path: &Path) -> Result<LoadedMesh, MeshError> {
+    load_bytes_within(bytes, format, path, usize::MAX)
+}
+
+/// [`load_bytes`] under a triangle budget (see [`load_within`]).
+pub fn load_bytes_within(
+    bytes: &[u8],
+    format: MeshFormat,
+    path: &Path,
+    max_triangles: usize,
+) -> Result<LoadedMesh, MeshError> {
+    let budget = Budget {
+        path,
+        max: max_triangles,
+    };
     match format {
-        MeshFormat::Obj => obj::load(bytes, path),
-        MeshFormat::Stl => stl::load(bytes, path),
-        MeshFormat::Collada => collada::load(bytes, path),
-        MeshFormat::Gltf | MeshFormat::Glb => gltf::load(bytes, path),
+        MeshFormat::Obj => obj::load(bytes, path, budget),
+        MeshFormat::Stl => stl::load(bytes, path, budget),
+        MeshFormat::Collada => collada::load(bytes, path, budget),
+        MeshFormat::Gltf | MeshFormat::Glb => gltf::load(bytes, path, budget),
     }
 }

@@ -1,15 +1,15 @@
 //! Wavefront OBJ: positions and faces only. Every `o`/`g` group lands in one
 //! mesh (a URDF mesh reference means the whole file); materials, texture
 //! coordinates, normals, lines and points are irrelevant to geometry checks.
-use super::{LoadedMesh, MeshError, TriMesh};
+use super::{Budget, LoadedMesh, MeshError, TriMesh};
 use glam::Vec3;
 use std::path::Path;
 
-pub fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
+pub fn load(bytes: &[u8], path: &Path, budget: Budget) -> Result<LoadedMesh, MeshError> {
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(MeshError::malformed(path, None, "empty file"));
     }
-    let mut parser = Parser::new(path, bytes.len());
+    let mut parser = Parser::new(path, bytes.len(), budget);
     for (i, line) in bytes.split(|&b| b == b'\n').enumerate() {
         parser.line(line, i + 1)?;
     }
@@ -18,6 +18,7 @@ pub fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
 
 struct Parser<'p> {
     path: &'p Path,
+    budget: Budget<'p>,
     mesh: TriMesh,
     /// Positive indices may point at vertices defined further down the file;
     /// those faces are checked once the vertex count is final.
@@ -28,13 +29,14 @@ struct Parser<'p> {
 }
 
 impl<'p> Parser<'p> {
-    fn new(path: &'p Path, len: usize) -> Parser<'p> {
+    fn new(path: &'p Path, len: usize, budget: Budget<'p>) -> Parser<'p> {
         // Typical OBJ lines are 25-40 bytes; reserving avoids most regrowth.
         let mut mesh = TriMesh::default();
         mesh.vertices.reserve(len / 64);
         mesh.triangles.reserve(len / 48);
         Parser {
             path,
+            budget,
             mesh,
             forward_refs: Vec::new(),
             polygon: Vec::with_capacity(8),
@@ -116,6 +118,9 @@ impl<'p> Parser<'p> {
             self.short_faces += 1;
             return Ok(());
         }
+        // One face fans into as many triangles as it has corners, less two.
+        self.budget
+            .admit(self.mesh.triangles.len() + self.polygon.len() - 2)?;
         let first = self.polygon[0];
         self.mesh
             .triangles
@@ -244,7 +249,8 @@ mod tests {
     use super::*;
 
     fn obj(s: &str) -> Result<LoadedMesh, MeshError> {
-        load(s.as_bytes(), Path::new("/nonexistent/t.obj"))
+        let path = Path::new("/nonexistent/t.obj");
+        load(s.as_bytes(), path, Budget::unlimited(path))
     }
 
     fn line_of(e: MeshError) -> Option<usize> {
@@ -352,6 +358,7 @@ mod tests {
         let junk: Vec<u8> = (0..4096u32)
             .map(|i| (i.wrapping_mul(2654435761) >> 13) as u8)
             .collect();
-        let _ = load(&junk, Path::new("junk.obj"));
+        let path = Path::new("junk.obj");
+        let _ = load(&junk, path, Budget::unlimited(path));
     }
 }

@@ -1,26 +1,50 @@
 //! STL, binary and ASCII. Vertices are welded on the way in (STL repeats every
 //! corner per facet) so that topology checks can see shared edges.
 use super::weld::Welder;
-use super::{LoadedMesh, MeshError, TriMesh};
+use super::{Budget, LoadedMesh, MeshError, TriMesh};
 use glam::Vec3;
+use std::io::Read;
 use std::path::Path;
 
 const HEADER: usize = 80;
 const RECORD: usize = 50;
 
-pub fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
+/// Refuses a binary STL whose triangles are over the budget from its 84-byte
+/// header and its length, before the file is read: its count is then a fact (the
+/// records are all there), and a 10 M triangle file is 500 MB to read for nothing.
+/// Anything else (ASCII, a length that does not match) is left to [`load`].
+pub fn admit_from_header(path: &Path, budget: Budget) -> std::io::Result<Result<(), MeshError>> {
+    let mut file = std::fs::File::open(path)?;
+    let len = file.metadata()?.len();
+    let mut head = Vec::with_capacity(HEADER + 4);
+    file.by_ref()
+        .take((HEADER + 4) as u64)
+        .read_to_end(&mut head)?;
+    Ok(match binary_count(&head) {
+        Some(n) if exact_binary_size(n) == len => budget.admit(n as usize),
+        _ => Ok(()),
+    })
+}
+
+/// The length of a binary STL of `n` triangles.
+fn exact_binary_size(n: u32) -> u64 {
+    (HEADER + 4) as u64 + RECORD as u64 * n as u64
+}
+
+pub fn load(bytes: &[u8], path: &Path, budget: Budget) -> Result<LoadedMesh, MeshError> {
     if bytes.is_empty() {
         return Err(MeshError::malformed(path, None, "empty file"));
     }
     // The exact size match is the reliable signal: plenty of binary exporters
     // start their 80-byte header with "solid", so the keyword alone proves nothing.
     if let Some(n) = binary_count(bytes)
-        && HEADER + 4 + RECORD * n as usize == bytes.len()
+        && exact_binary_size(n) == bytes.len() as u64
     {
+        budget.admit(n as usize)?;
         return Ok(read_binary(bytes, n as usize));
     }
     if looks_ascii(bytes) {
-        return read_ascii(bytes, path);
+        return read_ascii(bytes, path, budget);
     }
     let Some(n) = binary_count(bytes) else {
         return Err(MeshError::malformed(
@@ -43,6 +67,7 @@ pub fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
             ),
         ));
     }
+    budget.admit(n as usize)?;
     let mut loaded = read_binary(bytes, n as usize);
     loaded.notes.push(format!(
         "binary STL has {} trailing bytes after its {n} triangles; ignored",
@@ -98,7 +123,7 @@ fn read_binary(bytes: &[u8], n: usize) -> LoadedMesh {
     LoadedMesh { mesh, notes }
 }
 
-fn read_ascii(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
+fn read_ascii(bytes: &[u8], path: &Path, budget: Budget) -> Result<LoadedMesh, MeshError> {
     let mut welder = Welder::with_capacity(bytes.len() / 64);
     let mut triangles = Vec::new();
     let mut polygon: Vec<u32> = Vec::with_capacity(3);
@@ -135,6 +160,7 @@ fn read_ascii(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
                 if polygon.len() > 3 {
                     oversized += 1;
                 }
+                budget.admit(triangles.len() + polygon.len() - 2)?;
                 // Some writers emit planar polygons; a fan keeps them usable.
                 for k in 1..polygon.len() - 1 {
                     triangles.push([polygon[0], polygon[k], polygon[k + 1]]);
@@ -211,6 +237,10 @@ mod tests {
         Path::new("t.stl")
     }
 
+    fn load(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
+        super::load(bytes, path, Budget::unlimited(path))
+    }
+
     pub(crate) fn binary(tris: &[[[f32; 3]; 3]], header: &[u8]) -> Vec<u8> {
         let mut out = vec![0u8; HEADER];
         out[..header.len()].copy_from_slice(header);
@@ -256,6 +286,22 @@ mod tests {
             matches!(e.kind, MeshErrorKind::Malformed { line: Some(5), .. }),
             "{e}"
         );
+    }
+
+    /// The budget stops an ASCII file at the facet that passes it, and a binary
+    /// one before its first record; at the budget exactly, both read whole.
+    #[test]
+    fn budget_stops_both_forms() {
+        let facet = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
+        let ascii = format!("solid x\n{}endsolid x\n", facet.repeat(3));
+        let t = [[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]; 3];
+        let binary = binary(&t, b"");
+        for bytes in [ascii.as_bytes(), &binary[..]] {
+            let within = |max| super::load(bytes, p(), Budget { path: p(), max });
+            assert_eq!(within(3).unwrap().mesh.triangle_count(), 3);
+            let e = within(2).unwrap_err();
+            assert_eq!(e.kind, MeshErrorKind::OverBudget { read: 3, max: 2 }, "{e}");
+        }
     }
 
     #[test]

@@ -4,7 +4,7 @@ use super::kinematics::Kinematics;
 use super::package::{PackageMap, ResolveError, is_inside};
 use super::source::{Location, Source, Span};
 use super::urdf::{self, Geometry, GeometryElement, GeometryRole, ParseIssue, Robot};
-use crate::mesh::{self, LoadedMesh, MeshError, TriMesh, primitive};
+use crate::mesh::{self, LoadedMesh, MeshError, MeshErrorKind, TriMesh, primitive};
 use glam::{Affine3A, DVec3, Vec3};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -53,6 +53,19 @@ pub struct OverLimit {
     pub count: usize,
     pub max: usize,
     pub flag: &'static str,
+    /// For triangles, the element whose geometry passed the limit.
+    pub stopped_at: Option<StoppedAt>,
+}
+
+/// The `<visual>` or `<collision>` element being read when the triangles passed the limit.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StoppedAt {
+    pub link: usize,
+    pub role: GeometryRole,
+    /// The `<mesh>` element's span, or the geometry element's for a primitive.
+    pub span: Span,
+    /// The mesh's `filename` as the URDF gives it; `None` for a primitive.
+    pub filename: Option<String>,
 }
 
 /// One `<visual>` or `<collision>` element's geometry, resolved and loaded.
@@ -170,6 +183,7 @@ impl Asset {
                 count: links,
                 max: options.limits.max_links,
                 flag: "--max-links",
+                stopped_at: None,
             });
             return asset;
         }
@@ -205,20 +219,39 @@ impl Asset {
             ];
             for (role, elements) in roles {
                 for (ei, el) in elements.iter().enumerate() {
-                    if let Some(g) =
-                        self.element_geometry(li, role, ei, el, urdf_dir, options, &mut cache)
-                    {
-                        triangles += g.mesh.as_ref().map_or(0, |m| m.triangle_count());
-                        if triangles > max {
-                            return Err(OverLimit {
-                                what: "triangles",
-                                count: triangles,
-                                max,
-                                flag: "--max-triangles",
-                            });
-                        }
-                        out.push(g);
+                    // The decoders stop once a mesh passes what is left of the limit.
+                    let left = max - triangles;
+                    let Some(g) = self
+                        .element_geometry(li, role, ei, el, urdf_dir, options, left, &mut cache)
+                    else {
+                        continue;
+                    };
+                    let read = match mesh_error(&g) {
+                        Some(MeshErrorKind::OverBudget { read, .. }) => Some(*read),
+                        _ => g.mesh.as_ref().map(|m| m.triangle_count()),
+                    };
+                    triangles = triangles.saturating_add(read.unwrap_or(0));
+                    if triangles > max {
+                        let filename = match &g.source {
+                            GeometrySource::Mesh { filename, span, .. } => {
+                                Some((filename.clone(), *span))
+                            }
+                            GeometrySource::Primitive => None,
+                        };
+                        return Err(OverLimit {
+                            what: "triangles",
+                            count: triangles,
+                            max,
+                            flag: "--max-triangles",
+                            stopped_at: Some(StoppedAt {
+                                link: li,
+                                role,
+                                span: filename.as_ref().map_or(g.span, |(_, s)| *s),
+                                filename: filename.map(|(f, _)| f),
+                            }),
+                        });
                     }
+                    out.push(g);
                 }
             }
         }
@@ -234,6 +267,7 @@ impl Asset {
         el: &GeometryElement,
         urdf_dir: &Path,
         options: &LoadOptions,
+        max_triangles: usize,
         cache: &mut HashMap<PathBuf, Result<Arc<LoadedMesh>, MeshError>>,
     ) -> Option<LinkGeometry> {
         let geometry = el.geometry.as_ref()?;
@@ -255,7 +289,7 @@ impl Asset {
                     Ok(p) if !(escapes && options.sandbox) => Some(
                         cache
                             .entry(p.clone())
-                            .or_insert_with(|| mesh::load(p).map(Arc::new))
+                            .or_insert_with(|| mesh::load_within(p, max_triangles).map(Arc::new))
                             .clone(),
                     ),
                     _ => None,
@@ -379,6 +413,17 @@ impl Asset {
             }
         }
         m
+    }
+}
+
+/// The error a mesh element's file gave, if any.
+fn mesh_error(g: &LinkGeometry) -> Option<&MeshErrorKind> {
+    match &g.source {
+        GeometrySource::Mesh {
+            loaded: Some(Err(e)),
+            ..
+        } => Some(&e.kind),
+        _ => None,
     }
 }
 

@@ -8,7 +8,7 @@ pub mod source;
 pub mod subject;
 pub mod urdf;
 
-pub use asset::{Asset, Limits, LinkGeometry, LoadError, LoadOptions, OverLimit};
+pub use asset::{Asset, Limits, LinkGeometry, LoadError, LoadOptions, OverLimit, StoppedAt};
 pub use kinematics::Kinematics;
 pub use source::{Location, Span};
 pub use subject::Subject;

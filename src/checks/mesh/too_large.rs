@@ -1,4 +1,5 @@
 use crate::checks::prelude::*;
+use crate::model::StoppedAt;
 
 pub static RULE: Rule = Rule {
     code: "M012",
@@ -14,15 +15,23 @@ pub fn run(asset: &Asset, out: &mut Sink) {
     let Some(over) = &asset.over_limit else {
         return;
     };
-    let counted = if over.what == "triangles" {
-        format!("over {} {} (reading stopped there)", over.max, over.what)
-    } else {
-        format!("{} {}", over.count, over.what)
+    let counted = match &over.stopped_at {
+        Some(at) => format!(
+            "over {} {} (reading stopped at {})",
+            over.max,
+            over.what,
+            stopped_at(asset, at)
+        ),
+        None => format!("{} {}", over.count, over.what),
+    };
+    let (subject, span) = match &over.stopped_at {
+        Some(at) => (link_subject(asset, at.link), Some(at.span)),
+        None => (Subject::Robot, None),
     };
     out.emit(
         &RULE,
-        Subject::Robot,
-        None,
+        subject,
+        span,
         format!(
             "{counted}, more than the {} that {} allows: meshes and the sweep were skipped",
             over.max, over.flag
@@ -32,4 +41,14 @@ pub fn run(asset: &Asset, out: &mut Sink) {
             over.flag
         )),
     );
+}
+
+/// "collision mesh `big.stl` of link `base`", or "a visual primitive of link `l7`".
+fn stopped_at(asset: &Asset, at: &StoppedAt) -> String {
+    let link = link_name(asset, at.link);
+    let role = role_name(at.role);
+    match &at.filename {
+        Some(f) => format!("{role} mesh `{f}` of link `{link}`"),
+        None => format!("a {role} primitive of link `{link}`"),
+    }
 }
