@@ -16,47 +16,83 @@ use std::path::Path;
 pub fn content_hash(path: &Path, load: &LoadOptions) -> Option<String> {
     let bytes = std::fs::read(path).ok()?;
     let mut h = blake3::Hasher::new();
-    let mut part = |tag: &[u8], data: &[u8]| {
-        h.update(&(tag.len() as u64).to_le_bytes());
-        h.update(tag);
-        h.update(&(data.len() as u64).to_le_bytes());
-        h.update(data);
-    };
-    part(b"urdf", &bytes);
+    part(&mut h, b"urdf", &bytes);
     let text = String::from_utf8_lossy(&bytes);
     let urdf_dir = path.parent().unwrap_or(Path::new(""));
-    {
-        let mut seen = std::collections::HashSet::new();
-        for filename in mesh_filenames(&text) {
-            let filename = filename.as_str();
-            if !seen.insert(filename.to_string()) {
-                continue;
+    let mut seen = std::collections::HashSet::new();
+    for filename in mesh_filenames(&text) {
+        let filename = filename.as_str();
+        if !seen.insert(filename.to_string()) {
+            continue;
+        }
+        let Ok(p) = load.packages.resolve(filename, urdf_dir) else {
+            part(&mut h, filename.as_bytes(), b"unresolved");
+            continue;
+        };
+        let format = crate::mesh::MeshFormat::from_path(&p);
+        if !matches!(
+            format,
+            Some(crate::mesh::MeshFormat::Gltf | crate::mesh::MeshFormat::Glb)
+        ) {
+            // Streamed: a mesh refused by --max-triangles from its header is never
+            // read whole, and hashing it must not read it whole either.
+            if !part_from_file(&mut h, filename.as_bytes(), &p) {
+                part(&mut h, filename.as_bytes(), b"missing");
             }
-            match load.packages.resolve(filename, urdf_dir) {
-                Ok(p) => match std::fs::read(&p) {
-                    Ok(data) => {
-                        part(filename.as_bytes(), &data);
-                        let side = crate::mesh::MeshFormat::from_path(&p)
-                            .map(|f| crate::mesh::geometry_side_files(&data, f, &p))
-                            .unwrap_or_default();
-                        for file in side {
-                            // Named relative to its mesh, so a moved dataset keeps its hashes.
-                            let dir = p.parent().unwrap_or(Path::new(""));
-                            let rel = file.strip_prefix(dir).unwrap_or(&file);
-                            let tag = format!("{filename}#{}", rel.display());
-                            match std::fs::read(&file) {
-                                Ok(data) => part(tag.as_bytes(), &data),
-                                Err(_) => part(tag.as_bytes(), b"missing"),
-                            }
-                        }
-                    }
-                    Err(_) => part(filename.as_bytes(), b"missing"),
-                },
-                Err(_) => part(filename.as_bytes(), b"unresolved"),
+            continue;
+        }
+        // A glTF's JSON names the buffers it reads, so it is read whole.
+        let Ok(data) = std::fs::read(&p) else {
+            part(&mut h, filename.as_bytes(), b"missing");
+            continue;
+        };
+        part(&mut h, filename.as_bytes(), &data);
+        let side = format
+            .map(|f| crate::mesh::geometry_side_files(&data, f, &p))
+            .unwrap_or_default();
+        for file in side {
+            // Named relative to its mesh, so a moved dataset keeps its hashes.
+            let dir = p.parent().unwrap_or(Path::new(""));
+            let rel = file.strip_prefix(dir).unwrap_or(&file);
+            let tag = format!("{filename}#{}", rel.display());
+            if !part_from_file(&mut h, tag.as_bytes(), &file) {
+                part(&mut h, tag.as_bytes(), b"missing");
             }
         }
     }
     Some(h.finalize().to_hex().to_string())
+}
+
+/// One tagged, length-prefixed part of the hash.
+fn part(h: &mut blake3::Hasher, tag: &[u8], data: &[u8]) {
+    h.update(&(tag.len() as u64).to_le_bytes());
+    h.update(tag);
+    h.update(&(data.len() as u64).to_le_bytes());
+    h.update(data);
+}
+
+/// [`part`] with the file's bytes read in pieces (the same hash as reading it
+/// whole); `false`, with nothing hashed, when it cannot be opened.
+fn part_from_file(h: &mut blake3::Hasher, tag: &[u8], path: &Path) -> bool {
+    let Ok(file) = std::fs::File::open(path) else {
+        return false;
+    };
+    let Some(len) = file
+        .metadata()
+        .ok()
+        .filter(|m| m.is_file())
+        .map(|m| m.len())
+    else {
+        return false;
+    };
+    h.update(&(tag.len() as u64).to_le_bytes());
+    h.update(tag);
+    h.update(&len.to_le_bytes());
+    // A file cut short while read hashes what was there, so the next run re-checks it;
+    // bytes appended meanwhile are left out, so the length prefix stays true.
+    use std::io::Read;
+    let _ = h.update_reader(file.take(len));
+    true
 }
 
 /// Every `<mesh filename>` of every link, visuals before collisions, as the loader
@@ -140,6 +176,27 @@ mod tests {
             }
         }
         assert_eq!(f(&base), f(&base.clone()));
+    }
+
+    /// Streaming a mesh into the hash keeps the hashes `--resume` stored before.
+    #[test]
+    fn streamed_meshes_hash_as_read_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let urdf = r#"<robot name="r"><link name="l"><visual><geometry><mesh filename="m.stl"/></geometry></visual>
+            <collision><geometry><mesh filename="gone.obj"/></geometry></collision></link></robot>"#;
+        std::fs::write(d.join("a.urdf"), urdf).unwrap();
+        let stl: Vec<u8> = (0..200_000u32).map(|i| (i * 7 % 251) as u8).collect();
+        std::fs::write(d.join("m.stl"), &stl).unwrap();
+        let mut h = blake3::Hasher::new();
+        part(&mut h, b"urdf", urdf.as_bytes());
+        part(&mut h, b"m.stl", &stl);
+        part(&mut h, b"gone.obj", b"missing");
+        let whole = h.finalize().to_hex().to_string();
+        assert_eq!(
+            content_hash(&d.join("a.urdf"), &LoadOptions::default()),
+            Some(whole)
+        );
     }
 
     #[test]
