@@ -55,10 +55,10 @@ fn same_as_alone(items: &[Item], check: CheckOptions) {
     for (item, got) in items.iter().zip(&batch) {
         let alone = pipeline::check_file(&item.path, &check);
         let h = articheck::batch::hash::content_hash(&item.path, &check.load);
-        let want = Record::from_report(&alone, h.as_deref(), &config);
+        let want = Record::from_report(alone, h.as_deref(), &config);
         assert_eq!(
-            untimed(&got.json),
-            untimed(&want.json),
+            untimed(got.json()),
+            untimed(want.json()),
             "{} differs between batch and single check",
             item.path.display()
         );

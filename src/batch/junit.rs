@@ -99,7 +99,11 @@ pub fn asset(r: &Record) -> String {
         s.push_str("  </testsuite>\n");
         return s;
     }
-    let swept = r.json.get("sweeps").is_some();
+    // A checked asset answers from its report, without building its JSON.
+    let swept = match r.report() {
+        Some(report) => report.sweep.is_some(),
+        None => r.json().get("sweeps").is_some(),
+    };
     let sweep_codes: Vec<&str> = crate::sweep::rules::ALL.iter().map(|r| r.code).collect();
     let has_errors = v.diagnostics.iter().any(|d| d.severity == "error");
     let fails = |d: &Diag| {

@@ -105,4 +105,5 @@ pub mod record;
 pub mod runner;
 pub mod sarif;
 pub mod shard;
+mod sorted_json;
 pub mod summary;

@@ -78,9 +78,8 @@ impl Format {
                 }
             }
             Format::Json => {
-                let pretty = serde_json::to_string_pretty(&r.json).expect("serialisable");
-                // Strings hold no raw newlines in JSON, so every '\n' starts a line.
-                format!("    {}", pretty.replace('\n', "\n    "))
+                // Indented two levels: one element of the `assets` array.
+                r.pretty("    ")
             }
             Format::Junit => super::junit::asset(r),
             Format::Sarif => super::sarif::asset(r),
