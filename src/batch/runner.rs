@@ -71,6 +71,15 @@ pub fn run(
     let config = hash::config_fingerprint(&options.check);
     let next = AtomicUsize::new(0);
     let jobs = options.jobs.clamp(1, items.len().max(1));
+    if jobs == 1 {
+        // One at a time needs no worker, and a worker costs a large asset time:
+        // glibc gives each thread an arena of its own, grown a page range at a time by
+        // mprotect (8 % of `check --no-sweep` of a 100,000-link chain).
+        for (index, item) in items.iter().enumerate() {
+            on_done(one(index, item, options, checker, render, &config));
+        }
+        return;
+    }
     let (tx, rx) = std::sync::mpsc::channel::<Outcome>();
     std::thread::scope(|s| {
         for w in 0..jobs {
@@ -146,8 +155,8 @@ fn one(
         };
     }
     let report = isolate::check_with(checker, &item.path, &options.check, options.timeout);
-    let record = Record::from_report(&report, h.as_deref(), config);
-    let rendered = render(&record, Some(&report));
+    let record = Record::from_report(report, h.as_deref(), config);
+    let rendered = render(&record, record.report());
     Outcome {
         index,
         record,

@@ -133,10 +133,14 @@ impl Asset {
             path: path.to_path_buf(),
             reason: e.to_string(),
         })?;
-        Ok(Asset::from_bytes(path, &bytes, options))
+        Ok(Asset::from_vec(path, bytes, options))
     }
 
     pub fn from_bytes(path: &Path, bytes: &[u8], options: &LoadOptions) -> Asset {
+        Asset::from_vec(path, bytes.to_vec(), options)
+    }
+
+    fn from_vec(path: &Path, bytes: Vec<u8>, options: &LoadOptions) -> Asset {
         let (text, not_text) = decode(bytes);
         let (robot, mut issues) = match &not_text {
             Some(reason) => (
@@ -436,8 +440,9 @@ pub fn transform_point(t: &glam::DAffine3, p: Vec3) -> Vec3 {
     t.transform_point3(p.as_dvec3()).as_vec3()
 }
 
-/// The text, and why it is not usable text if it is not.
-fn decode(bytes: &[u8]) -> (String, Option<String>) {
+/// The text, and why it is not usable text if it is not. Takes the bytes so that
+/// valid UTF-8 becomes the text without a copy (42 MB for a 100,000-link chain).
+fn decode(mut bytes: Vec<u8>) -> (String, Option<String>) {
     if let Some(pos) = bytes.iter().position(|&b| b == 0) {
         return (
             String::new(),
@@ -446,15 +451,19 @@ fn decode(bytes: &[u8]) -> (String, Option<String>) {
             )),
         );
     }
-    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    match std::str::from_utf8(bytes) {
-        Ok(s) => (s.to_string(), None),
-        Err(e) => (
-            String::from_utf8_lossy(bytes).into_owned(),
-            Some(format!(
-                "not valid UTF-8 (invalid byte at offset {}); URDF files must be UTF-8 text",
-                e.valid_up_to()
-            )),
-        ),
+    if bytes.starts_with(b"\xEF\xBB\xBF") {
+        bytes.drain(..3);
+    }
+    match String::from_utf8(bytes) {
+        Ok(s) => (s, None),
+        Err(e) => {
+            let valid = e.utf8_error().valid_up_to();
+            (
+                String::from_utf8_lossy(e.as_bytes()).into_owned(),
+                Some(format!(
+                    "not valid UTF-8 (invalid byte at offset {valid}); URDF files must be UTF-8 text"
+                )),
+            )
+        }
     }
 }

@@ -99,9 +99,12 @@ impl Kinematics {
             }
         }
         // Joints on a cycle are never reached from a root: drop them from the tree.
-        let reached: std::collections::HashSet<usize> = order.iter().copied().collect();
+        let mut reached = vec![false; joints.len()];
+        for &ji in &order {
+            reached[ji] = true;
+        }
         for (ji, j) in joints.iter_mut().enumerate() {
-            if j.is_some() && !reached.contains(&ji) {
+            if j.is_some() && !reached[ji] {
                 *j = None;
             }
         }

@@ -396,53 +396,57 @@ impl Reader {
         });
     }
 
-    /// Reads `n` whitespace-separated numbers from an attribute. `None` when absent
-    /// or unusable (an issue is recorded for the latter).
-    fn numbers(
+    /// Reads `N` whitespace-separated numbers from an attribute. `None` when absent
+    /// or unusable (an issue is recorded for the latter). Parsed into an array, not
+    /// a `Vec`: a scene-scale URDF has millions of these attributes.
+    fn numbers<const N: usize>(
         &mut self,
         node: &roxmltree::Node,
         element: &'static str,
         attribute: &'static str,
-        n: usize,
         subject: &Subject,
-    ) -> Option<Vec<f64>> {
+    ) -> Option<[f64; N]> {
         let raw = node.attribute(attribute)?;
-        let parsed: Option<Vec<f64>> = raw
-            .split_whitespace()
-            .map(|t| t.parse::<f64>().ok())
-            .collect();
-        match parsed {
-            Some(v) if v.len() == n => {
-                if v.iter().all(|x| x.is_finite()) {
-                    Some(v)
-                } else {
-                    self.issue(
-                        IssueKind::NonFinite {
-                            element,
-                            attribute,
-                            value: raw.to_string(),
-                        },
-                        node,
-                        subject,
-                    );
-                    // Keep the value: a NaN axis must still be seen as unusable downstream.
-                    Some(v)
+        let mut v = [0.0; N];
+        let mut count = 0usize;
+        let mut parsed = true;
+        for t in raw.split_whitespace() {
+            match t.parse::<f64>() {
+                Ok(x) if count < N => v[count] = x,
+                Ok(_) => {}
+                Err(_) => {
+                    parsed = false;
+                    break;
                 }
             }
-            _ => {
-                self.issue(
-                    IssueKind::BadNumber {
-                        element,
-                        attribute,
-                        value: raw.to_string(),
-                        expected: n,
-                    },
-                    node,
-                    subject,
-                );
-                None
-            }
+            count += 1;
         }
+        if !parsed || count != N {
+            self.issue(
+                IssueKind::BadNumber {
+                    element,
+                    attribute,
+                    value: raw.to_string(),
+                    expected: N,
+                },
+                node,
+                subject,
+            );
+            return None;
+        }
+        if !v.iter().all(|x| x.is_finite()) {
+            self.issue(
+                IssueKind::NonFinite {
+                    element,
+                    attribute,
+                    value: raw.to_string(),
+                },
+                node,
+                subject,
+            );
+            // Keep the value: a NaN axis must still be seen as unusable downstream.
+        }
+        Some(v)
     }
 
     fn number(
@@ -452,8 +456,8 @@ impl Reader {
         attribute: &'static str,
         subject: &Subject,
     ) -> Option<f64> {
-        self.numbers(node, element, attribute, 1, subject)
-            .map(|v| v[0])
+        self.numbers::<1>(node, element, attribute, subject)
+            .map(|[x]| x)
     }
 
     fn vec3(
@@ -463,8 +467,8 @@ impl Reader {
         attribute: &'static str,
         subject: &Subject,
     ) -> Option<DVec3> {
-        self.numbers(node, element, attribute, 3, subject)
-            .map(|v| DVec3::new(v[0], v[1], v[2]))
+        self.numbers::<3>(node, element, attribute, subject)
+            .map(DVec3::from_array)
     }
 
     fn required_name(

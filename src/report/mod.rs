@@ -146,12 +146,8 @@ impl AssetReport {
                             .as_ref()
                             .and_then(|k| k.parent_joint[li])
                             .map(|j| robot.joints[j].name.clone()),
-                        visual_triangles: asset
-                            .link_mesh(li, GeometryRole::Visual)
-                            .triangle_count(),
-                        collision_triangles: asset
-                            .link_mesh(li, GeometryRole::Collision)
-                            .triangle_count(),
+                        visual_triangles: triangles(asset, li, GeometryRole::Visual),
+                        collision_triangles: triangles(asset, li, GeometryRole::Collision),
                         mass: l.inertial.as_ref().and_then(|i| i.mass),
                     })
                     .collect();
@@ -225,6 +221,15 @@ impl AssetReport {
             .filter(|d| d.severity == severity)
             .count()
     }
+}
+
+/// Triangles of the link's geometry in `role`, counted without merging the meshes.
+fn triangles(asset: &Asset, link: usize, role: GeometryRole) -> usize {
+    asset
+        .link_geometry(link, role)
+        .filter_map(|g| g.mesh.as_ref())
+        .map(|m| m.triangle_count())
+        .sum()
 }
 
 fn tree_lines(asset: &Asset) -> Vec<TreeLine> {
