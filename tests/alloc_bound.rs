@@ -59,12 +59,18 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static ALLOCATOR: Counting = Counting;
 
-/// The counters are process-wide, so the measured sections run one at a time.
-static MEASURING: Mutex<()> = Mutex::new(());
+/// The counters are process-wide, so the tests of this binary run one at a time,
+/// whole: another test building its input meanwhile would count in the peak (in
+/// debug builds a 5 MB STL did).
+static SERIAL: Mutex<()> = Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
 
 /// Peak live heap bytes above what was live when `f` started, and `f`'s result.
+/// Callers hold [`serial`].
 fn peak_of<T>(f: impl FnOnce() -> T) -> (T, usize) {
-    let _one_at_a_time = MEASURING.lock().unwrap_or_else(|e| e.into_inner());
     let base = LIVE.load(Ordering::Relaxed);
     PEAK.store(base, Ordering::Relaxed);
     let out = f();
@@ -153,6 +159,7 @@ fn assert_refused(case: &str, name: &str, bytes: &[u8], max_triangles: usize, co
 /// every case below whatever the decoders did.
 #[test]
 fn the_counter_sees_an_allocation() {
+    let _serial = serial();
     let (v, peak) = peak_of(|| vec![1u8; 8 << 20]);
     assert_eq!(v.len(), 8 << 20);
     assert!(peak >= 8 << 20, "{peak}");
@@ -178,6 +185,7 @@ fn binary_stl(count_claim: u32, records: usize) -> Vec<u8> {
 
 #[test]
 fn stl_claiming_billions_of_triangles() {
+    let _serial = serial();
     for claim in [1u32 << 31, u32::MAX] {
         assert_refused(
             &format!("claims {claim}"),
@@ -194,6 +202,7 @@ fn stl_claiming_billions_of_triangles() {
 /// reading alone would pass it; the decoded and welded mesh would not).
 #[test]
 fn stl_over_the_budget_is_refused_from_its_header() {
+    let _serial = serial();
     let bytes = binary_stl(100_000, 100_000);
     let (diagnostics, peak) = check_mesh("big.stl", &bytes, 10);
     let m012: Vec<_> = diagnostics.iter().filter(|d| d.code == "M012").collect();
@@ -210,6 +219,7 @@ fn stl_over_the_budget_is_refused_from_its_header() {
 /// triangles as it has indices: 150,000 of them in 300 kB here.
 #[test]
 fn obj_face_fanning_past_the_budget() {
+    let _serial = serial();
     let mut obj = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\nf");
     for i in 0..150_000 {
         obj.push_str([" 1", " 2", " 3"][i % 3]);
@@ -246,6 +256,7 @@ fn dae(library: &str, scene: &str) -> String {
 
 #[test]
 fn dae_claiming_billions_of_elements() {
+    let _serial = serial();
     // The accessor says 2^31 positions, the float array holds 3.
     let triangles = ONE_TRIANGLE.replace(r#"count="1""#, r#"count="4000000000""#);
     assert_refused(
@@ -294,6 +305,7 @@ const ONE_TRIANGLE: &str = r##"<triangles count="1"><input semantic="VERTEX" sou
 /// triangle from a 2 kB file. Reading stops at the budget, not after the last.
 #[test]
 fn dae_instancing_past_the_budget() {
+    let _serial = serial();
     let scene = doubling_dae_scene(18, r##"<instance_geometry url="#g"/>"##);
     assert_refused(
         "instancing",
@@ -354,6 +366,7 @@ fn check_gltf(case: &str, json: &str, max_triangles: usize, code: &str) {
 
 #[test]
 fn gltf_claiming_billions_of_elements() {
+    let _serial = serial();
     let node = r#"{"mesh":0}"#;
     check_gltf(
         "positions",
@@ -399,6 +412,7 @@ fn doubling_gltf_nodes(levels: usize, leaf: &str) -> String {
 /// Each node lists the next as its child twice: 2^17 placements of one triangle.
 #[test]
 fn gltf_instancing_past_the_budget() {
+    let _serial = serial();
     let nodes = doubling_gltf_nodes(18, r#"{"mesh":0}"#);
     check_gltf(
         "instancing",
@@ -412,6 +426,7 @@ fn gltf_instancing_past_the_budget() {
 /// before the placement cap it would have run for days. It must end, coded, at once.
 #[test]
 fn placing_nothing_two_to_the_thirty_nine_times() {
+    let _serial = serial();
     let nodes = doubling_gltf_nodes(40, "{}");
     check_gltf(
         "glTF",
@@ -431,6 +446,7 @@ fn placing_nothing_two_to_the_thirty_nine_times() {
 /// The GLB container's own lengths: a JSON chunk that claims 4 GB.
 #[test]
 fn glb_chunk_claiming_gigabytes() {
+    let _serial = serial();
     let json = gltf(&accessors(3, 3), r#"{"mesh":0}"#, 42);
     let mut out = b"glTF".to_vec();
     let total = 12 + 8 + json.len();
