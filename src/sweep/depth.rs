@@ -576,10 +576,7 @@ impl Watch {
         [tol, reach]: [f64; 2],
         floor: f64,
     ) -> Option<Deepest> {
-        let arc = match path {
-            Path::Arc { turn, axis } => Arc::of(&(*x_to_y * self.rest_map.inverse()), turn, axis),
-            Path::Line | Path::Chord => None,
-        };
+        let arc = self.arc(x_to_y, path);
         let bound = mesh.local_aabb().loosened(reach as f32);
         let mut best: Option<Deepest> = None;
         for i in 0..self.points.len() {
@@ -630,13 +627,21 @@ impl Watch {
         (dx.abs() > tol && (dy.abs() <= tol || dx.signum() != dy.signum())).then_some(dx.signum())
     }
 
+    /// The arc the points followed from rest to `x_to_y`, when `path` is one turn.
+    fn arc(&self, x_to_y: &DAffine3, path: Path) -> Option<Arc> {
+        match path {
+            Path::Arc { turn, axis } => Arc::of(&(*x_to_y * self.rest_map.inverse()), turn, axis),
+            Path::Line | Path::Chord => None,
+        }
+    }
+
     /// How the points go on from `x_to_y` along `path`, per unit of the path's
     /// own parameter; `None` at rest or when several joints moved.
     fn onward(&self, x_to_y: &DAffine3, path: Path) -> Option<Onward> {
         let m = *x_to_y * self.rest_map.inverse();
         match path {
-            Path::Arc { turn, axis } => {
-                let arc = Arc::of(&m, turn, axis)?;
+            Path::Arc { .. } => {
+                let arc = self.arc(x_to_y, path)?;
                 Some(Onward::Turn {
                     u: arc.u * arc.psi.signum(),
                     c: arc.c,
@@ -677,10 +682,7 @@ impl Watch {
         let Some(onward) = self.onward(x_to_y, path) else {
             return 0.0;
         };
-        let arc = match path {
-            Path::Arc { turn, axis } => Arc::of(&(*x_to_y * self.rest_map.inverse()), turn, axis),
-            Path::Line | Path::Chord => None,
-        };
+        let arc = self.arc(x_to_y, path);
         // Rounding of the depths compared (f32 meshes in large units).
         let slack = 1e-6
             * (f64::from(mesh.local_aabb().extents().max_element())
