@@ -225,6 +225,42 @@ fn the_refrigerator_door_swings_its_hinge_edge_through_the_body_corner() {
     assert!((fc.q - 2.489).abs() < 0.01, "{fc:?}");
 }
 
+/// Flush parts that slide free, checked by picture: the table's drawers slide out
+/// clean (each front flush against the one above; a point on the rim of the
+/// neighbour's split front once counted as through the half next to it, a 4 mm
+/// graze), and the dishwasher's push knobs sink into sockets in its panel (a
+/// render of a knob at its pushed-in limit shows the socket's wall around it).
+/// Under `--depth` none of them meets anything up to its limit.
+#[test]
+fn under_depth_the_table_drawers_slide_out_clean_and_the_dishwasher_knobs_sink_into_their_sockets()
+{
+    let Some(root) = common::shared_assets() else {
+        return;
+    };
+    let cases = [
+        (
+            "kitchen-models/32052_table/mobility.urdf",
+            ["joint_1", "joint_2", "joint_3", "joint_5"],
+        ),
+        (
+            "kitchen-models/12428_dishwasher/mobility.urdf",
+            ["joint_0", "joint_1", "joint_2", "joint_3"],
+        ),
+    ];
+    for (file, joints) in cases {
+        let r = sweep_with(&root.join(file), depth_options());
+        for name in joints {
+            let s = joint(&r, name);
+            assert!(
+                s.first_contact.upper.is_none() && s.status.upper == Status::FreePastLimit,
+                "{file} {name}: {:?} {:?}",
+                s.status.upper,
+                s.first_contact.upper
+            );
+        }
+    }
+}
+
 /// The same PartNet dishwasher with two joint conventions: kitchen-models (door
 /// origin rpy −π/2, limits [0, π/2]) and GenSim2 (no rpy, limits [−π/2, 0]).
 /// The physical stops must agree: the free intervals map onto each other by
