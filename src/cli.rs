@@ -1152,10 +1152,12 @@ fn simulate(args: SimulateArgs) -> i32 {
         eprintln!("articheck: --duration must be a positive number of seconds");
         return EXIT_USAGE;
     }
+    let t_load = std::time::Instant::now();
     let a = match load_for_output(&args.urdf, &args.packages) {
         Ok(a) => a,
         Err(code) => return code,
     };
+    let load = t_load.elapsed();
     let Some(kin) = a.kinematics.as_ref() else {
         eprintln!(
             "articheck: {}: no kinematic tree to simulate\n  hint: `articheck check` explains why",
@@ -1174,15 +1176,19 @@ fn simulate(args: SimulateArgs) -> i32 {
         eprintln!("articheck: no joint named {}", unknown.join(", "));
         return EXIT_USAGE;
     }
-    let t0 = std::time::Instant::now();
+    let t_checks = std::time::Instant::now();
     let mut diagnostics = crate::checks::run_all(&a);
+    let checks = t_checks.elapsed();
     let dynamics = crate::sim::simulate(&a, &options, None);
     if let Some(d) = &dynamics {
         diagnostics.extend(crate::sim::rules::diagnostics(&a, d));
     }
+    let ms = crate::pipeline::ms;
     let timing = crate::report::Timing {
-        total: (t0.elapsed().as_secs_f64() * 1e6).round() / 1e3,
-        ..Default::default()
+        load: ms(load),
+        checks: ms(checks),
+        sweep: 0.0,
+        total: ms(t_load.elapsed()),
     };
     let mut report = crate::report::AssetReport::new(&a, diagnostics, Gate::default(), timing);
     report.dynamics = dynamics;

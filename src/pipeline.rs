@@ -94,7 +94,7 @@ pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Opt
     (report, Some(asset))
 }
 
-fn ms(d: std::time::Duration) -> f64 {
+pub(crate) fn ms(d: std::time::Duration) -> f64 {
     (d.as_secs_f64() * 1e6).round() / 1e3
 }
 

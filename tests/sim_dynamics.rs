@@ -279,6 +279,14 @@ fn the_cli_writes_a_trace_with_a_header_and_one_row_per_step() {
     ] {
         assert!(!dyn_["settle"][key].is_null(), "settle.{key}");
     }
+    // The whole run's time holds its load and static checks, both measured.
+    let t = &doc["assets"][0]["timing_ms"];
+    let (load, checks, total) = (
+        t["load"].as_f64().unwrap(),
+        t["checks"].as_f64().unwrap(),
+        t["total"].as_f64().unwrap(),
+    );
+    assert!(load > 0.0 && checks > 0.0 && load + checks <= total, "{t}");
     let mp = &dyn_["mass_properties"][1];
     assert_eq!(mp["link"], "bob");
     assert_eq!(mp["source"], "declared");
