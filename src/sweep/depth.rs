@@ -635,19 +635,17 @@ impl Watch {
         }
     }
 
-    /// How the points go on from `x_to_y` along `path`, per unit of the path's
-    /// own parameter; `None` at rest or when several joints moved.
-    fn onward(&self, x_to_y: &DAffine3, path: Path) -> Option<Onward> {
-        let m = *x_to_y * self.rest_map.inverse();
+    /// How the points go on from `x_to_y` along `path` (`arc` when it is one
+    /// turn), per unit of the path's own parameter; `None` at rest or when
+    /// several joints moved.
+    fn onward(&self, x_to_y: &DAffine3, path: Path, arc: Option<&Arc>) -> Option<Onward> {
         match path {
-            Path::Arc { .. } => {
-                let arc = self.arc(x_to_y, path)?;
-                Some(Onward::Turn {
-                    u: arc.u * arc.psi.signum(),
-                    c: arc.c,
-                })
-            }
+            Path::Arc { .. } => arc.map(|arc| Onward::Turn {
+                u: arc.u * arc.psi.signum(),
+                c: arc.c,
+            }),
             Path::Line => {
+                let m = *x_to_y * self.rest_map.inverse();
                 let identity = (m.matrix3 - glam::DMat3::IDENTITY)
                     .abs()
                     .to_cols_array()
@@ -679,10 +677,10 @@ impl Watch {
         reach: f64,
         [radius, need]: [f64; 2],
     ) -> f64 {
-        let Some(onward) = self.onward(x_to_y, path) else {
+        let arc = self.arc(x_to_y, path);
+        let Some(onward) = self.onward(x_to_y, path, arc.as_ref()) else {
             return 0.0;
         };
-        let arc = self.arc(x_to_y, path);
         // Rounding of the depths compared (f32 meshes in large units).
         let slack = 1e-6
             * (f64::from(mesh.local_aabb().extents().max_element())
@@ -700,8 +698,8 @@ impl Watch {
             if self.embedded[i].get() == Some(&true) {
                 continue;
             }
-            let short = |hardest: &std::sync::atomic::AtomicUsize| {
-                hardest.store(i, std::sync::atomic::Ordering::Relaxed);
+            let short = || {
+                self.hardest.store(i, std::sync::atomic::Ordering::Relaxed);
                 0.0
             };
             let p = x_to_y.transform_point3(self.points[i]);
@@ -715,14 +713,18 @@ impl Watch {
                 Onward::Slide(t) => (t, 0.0),
             };
             let speed = v.length();
-            // Faces beyond `radius` only count once it moved past `free`.
+            // Faces beyond `radius` only count once it moved past `free`; the
+            // gain bound below holds for half a radian of a turn.
             let mut limit = if speed > 0.0 {
                 free / speed
             } else {
                 f64::INFINITY
             };
+            if matches!(onward, Onward::Turn { .. }) {
+                limit = limit.min(0.5);
+            }
             if limit < need {
-                return short(&self.hardest);
+                return short();
             }
             let lo = (p - radius).as_vec3();
             let hi = (p + radius).as_vec3();
@@ -755,7 +757,7 @@ impl Watch {
                     if !sheet.went_through(f, ends, [d0, d], resting, arc.as_ref(), tol) {
                         continue;
                     }
-                    return short(&self.hardest);
+                    return short();
                 }
                 // Gain after δ: g·sin δ + (1 − cos δ)·curve ≤ g·δ + 7/12·curve·δ²
                 // for δ ≤ ½ (|g| ≤ curve on a turn).
@@ -770,11 +772,8 @@ impl Watch {
                 };
                 limit = limit.min(delta);
                 if limit < need {
-                    return short(&self.hardest);
+                    return short();
                 }
-            }
-            if matches!(onward, Onward::Turn { .. }) {
-                limit = limit.min(0.5);
             }
             best = best.min(limit);
         }
@@ -896,6 +895,17 @@ pub struct SheetPair {
     sheets: [(TriMesh, Sheet); 2],
 }
 
+/// One way of watching a sheet pair: one link's points against the other's
+/// band, in the band's frame (`frame`: that link's pose).
+struct Side<'a> {
+    watch: &'a Watch,
+    faces: (&'a TriMesh, &'a Sheet),
+    x_to_y: DAffine3,
+    frame: DAffine3,
+    path: Path,
+    reach: f64,
+}
+
 impl SheetPair {
     /// `bands`: `[a's band, b's band]` in their links' frames, parts of the
     /// whole links `parts`; `a_to_b` at rest;
@@ -956,21 +966,22 @@ impl SheetPair {
         [tol, reach]: [f64; 2],
         floor: f64,
     ) -> Option<Deepest> {
-        let a_to_b = pb.inverse() * *pa;
-        let b_to_a = a_to_b.inverse();
         let mut best: Option<Deepest> = None;
-        for (k, (t, frame)) in [(a_to_b, pb), (b_to_a, pa)].iter().enumerate() {
-            let w = &self.watches[k];
-            let (mesh, sheet) = &self.sheets[k];
-            let r = reach + w.max_allowance();
-            let seen = path.seen_by([1.0, -1.0][k], &frame.inverse());
+        for side in self.sides(pa, pb, path, reach) {
             let above = best.map_or(floor, |b| b.excess);
-            if let Some(d) = w.deepest_above(mesh, sheet, t, seen, [tol, r], above)
-                && d.excess > above
+            let (mesh, sheet) = side.faces;
+            if let Some(d) = side.watch.deepest_above(
+                mesh,
+                sheet,
+                &side.x_to_y,
+                side.path,
+                [tol, side.reach],
+                above,
+            ) && d.excess > above
             {
                 best = Some(Deepest {
                     excess: d.excess,
-                    at: frame.transform_point3(d.at),
+                    at: side.frame.transform_point3(d.at),
                 });
             }
         }
@@ -989,20 +1000,45 @@ impl SheetPair {
         reach: f64,
         [radius, need]: [f64; 2],
     ) -> f64 {
-        let a_to_b = pb.inverse() * *pa;
-        let b_to_a = a_to_b.inverse();
         let mut best = f64::INFINITY;
-        for (k, (t, frame)) in [(a_to_b, pb), (b_to_a, pa)].iter().enumerate() {
-            let w = &self.watches[k];
-            let (mesh, sheet) = &self.sheets[k];
-            let r = reach + w.max_allowance();
-            let seen = path.seen_by([1.0, -1.0][k], &frame.inverse());
-            best = best.min(w.certified(mesh, sheet, t, seen, tol, r, [radius + r, need]));
+        for side in self.sides(pa, pb, path, reach) {
+            let (mesh, sheet) = side.faces;
+            let (x_to_y, r) = (&side.x_to_y, side.reach);
+            best = best.min(side.watch.certified(
+                mesh,
+                sheet,
+                x_to_y,
+                side.path,
+                tol,
+                r,
+                [radius + r, need],
+            ));
             if best <= 0.0 {
                 return 0.0;
             }
         }
         best
+    }
+
+    /// Both ways of watching the pair with `a` and `b` at `pa`, `pb`: `a`'s
+    /// points against `b`'s band, then `b`'s against `a`'s, each with the path
+    /// as its watched part moved and `reach` past its deepest allowance.
+    fn sides(&self, pa: &DAffine3, pb: &DAffine3, path: Path, reach: f64) -> [Side<'_>; 2] {
+        let a_to_b = pb.inverse() * *pa;
+        let ends = [(a_to_b, *pb), (a_to_b.inverse(), *pa)];
+        std::array::from_fn(|k| {
+            let (x_to_y, frame) = ends[k];
+            let watch = &self.watches[k];
+            let (mesh, sheet) = &self.sheets[k];
+            Side {
+                watch,
+                faces: (mesh, sheet),
+                x_to_y,
+                frame,
+                path: path.seen_by([1.0, -1.0][k], &frame.inverse()),
+                reach: reach + watch.max_allowance(),
+            }
+        })
     }
 
     /// The two bands' local boxes, `[a's, b's]`, for clearance certificates.
@@ -1092,6 +1128,16 @@ mod tests {
             [1.0, 1.0, 0.0],
             [0.0, 1.0, 0.0],
         ])
+    }
+
+    /// The unit sheet, and `p0` above it watched against it (its part's bulk
+    /// above the sheet, the sheet's below).
+    fn point_over_unit_sheet(p0: DVec3) -> (TriMesh, Sheet, Watch) {
+        let mesh = unit_sheet();
+        let sheet = Sheet::new(&mesh);
+        let bulk = [DVec3::new(0.5, 0.5, 0.3), DVec3::new(0.5, 0.5, -0.1)];
+        let w = Watch::new(vec![p0], &DAffine3::IDENTITY, bulk);
+        (mesh, sheet, w)
     }
 
     #[test]
@@ -1336,14 +1382,8 @@ mod tests {
         // A 1 × 1 sheet in z = 0 (x, y in [0, 1]); a hinge along y through
         // x = 0.9, z = 0, near its rim x = 1 (a laptop screen folding round
         // the edge of its base).
-        let sheet_mesh = unit_sheet();
-        let sheet = Sheet::new(&sheet_mesh);
         let (hinge, p0) = (DVec3::new(0.9, 0.0, 0.0), DVec3::new(0.5, 0.5, 0.1));
-        let w = Watch::new(
-            vec![p0],
-            &DAffine3::IDENTITY,
-            [DVec3::new(0.5, 0.5, 0.3), DVec3::new(0.5, 0.5, -0.1)],
-        );
+        let (sheet_mesh, sheet, w) = point_over_unit_sheet(p0);
         let turn = |q: f64| about_y(hinge, q);
         let r = (p0 - hinge).with_y(0.0).length();
         // From 166° round over the rim (x = 0.9 + r > 1) to just below the
@@ -1538,14 +1578,8 @@ mod tests {
         // hinge line along y at x = 0.9: both ways end 0.1 under the sheet;
         // the right-hand way passes over the rim (x = 1.012), the other way
         // through the sheet (x = 0.788).
-        let sheet_mesh = unit_sheet();
-        let sheet = Sheet::new(&sheet_mesh);
         let (hinge, p0) = (DVec3::new(0.9, 0.0, 0.0), DVec3::new(0.85, 0.5, 0.1));
-        let w = Watch::new(
-            vec![p0],
-            &DAffine3::IDENTITY,
-            [DVec3::new(0.5, 0.5, 0.3), DVec3::new(0.5, 0.5, -0.1)],
-        );
+        let (sheet_mesh, sheet, w) = point_over_unit_sheet(p0);
         let half = about_y(hinge, std::f64::consts::PI);
         let depth = |turn: f64| {
             w.deepest(

@@ -1081,8 +1081,7 @@ impl JointContext<'_> {
         let mut best = (0.0, None);
         for &k in sheets {
             // Bands farther apart than any point can be past a face.
-            let apart = self.world.sheet_gap(k) - reach - self.world.sheet_pairs[k].max_allowance();
-            if apart > tol {
+            if self.world.sheet_clearance(k, reach) > tol {
                 continue;
             }
             if let Some(d) = self.world.sheet_depth(k, [tol, reach], best.0)
@@ -1676,7 +1675,7 @@ impl JointContext<'_> {
                     .iter()
                     .filter(|l| motions.contains_key(l))
                     .count() as f64;
-                let gap = self.world.sheet_gap(sheet) - self.sheet_reach() - sp.max_allowance();
+                let gap = self.world.sheet_clearance(sheet, self.sheet_reach());
                 let travel = gap * bounds.per_unit / movers.max(1.0);
                 let travel = if travel >= bounds.floor {
                     travel

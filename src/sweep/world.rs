@@ -400,6 +400,13 @@ impl World {
         sp.certified(&pa, &pb, path, tol, reach, [radius, need])
     }
 
+    /// How far sheet pair `i`'s bands are from any point being `reach` past
+    /// its allowance behind a face: their boxes' gap less both.
+    pub fn sheet_clearance(&self, i: usize, reach: f64) -> f64 {
+        let allowance = self.sheet_pairs.get(i).map_or(0.0, |sp| sp.max_allowance());
+        self.sheet_gap(i) - reach - allowance
+    }
+
     /// Distance between the world boxes of sheet pair `i`'s two bands.
     pub fn sheet_gap(&self, i: usize) -> f64 {
         let Some(sp) = self.sheet_pairs.get(i) else {
