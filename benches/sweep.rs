@@ -1,5 +1,6 @@
-//! The collision sweep end to end (load, rest contacts, every joint): a shared
-//! PartNet refrigerator (skipped when `../shared/assets` is absent) and the
+//! The collision sweep end to end (load, rest contacts, every joint): shared
+//! assets (a PartNet refrigerator, the box with resting flaps and PR2, the last
+//! two also with `certify`; skipped when `../shared/assets` is absent) and the
 //! analytic cabinet door re-meshed to about one million triangles (each box face
 //! an n×n grid), which keeps its known first contact.
 use articheck::pipeline::{CheckOptions, check_file};
@@ -78,16 +79,48 @@ fn bench(c: &mut Criterion) {
         sweep: Some(SweepOptions::default()),
         ..Default::default()
     };
-    let fridge = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/assets/kitchen-models/12036_refrigerator/mobility.urdf");
+    let certify = CheckOptions {
+        sweep: Some(SweepOptions {
+            certify: true,
+            ..Default::default()
+        }),
+        ..Default::default()
+    };
+    let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/assets");
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10);
-    if fridge.exists() {
-        g.bench_function("refrigerator_12036", |b| {
-            b.iter(|| black_box(check_file(&fridge, &options)))
-        });
-    } else {
-        eprintln!("skipping the shared refrigerator: ../shared/assets is absent");
+    // The slowest shared assets: the box's flaps rest on each other, PR2 has
+    // many rest overlaps and long chains; each with and without the proof
+    // between samples (`--certify`).
+    let assets = [
+        (
+            "refrigerator_12036",
+            "kitchen-models/12036_refrigerator/mobility.urdf",
+            false,
+        ),
+        (
+            "box_100154",
+            "kitchen-models/100154_box/mobility.urdf",
+            true,
+        ),
+        (
+            "pr2",
+            "example-robot-data/pr2/example-robot-data/robots/pr2_description/urdf/pr2.urdf",
+            true,
+        ),
+    ];
+    for (name, path, also_certified) in assets {
+        let urdf = shared.join(path);
+        if !urdf.exists() {
+            eprintln!("skipping {name}: {} is absent", urdf.display());
+            continue;
+        }
+        g.bench_function(name, |b| b.iter(|| black_box(check_file(&urdf, &options))));
+        if also_certified {
+            g.bench_function(format!("{name}_certify"), |b| {
+                b.iter(|| black_box(check_file(&urdf, &certify)))
+            });
+        }
     }
     let dir = tempfile::tempdir().unwrap();
     let cabinet = big_cabinet(dir.path());

@@ -128,7 +128,8 @@ pub struct CheckArgs {
     #[arg(long, value_name = "LEN")]
     pub tolerance: Option<f64>,
     /// Largest surface displacement between two sweep samples (asset units):
-    /// contacts briefer than this can be stepped over [default: 2 × tolerance].
+    /// contacts briefer than this can be stepped over unless `--certify`
+    /// proves the stretches between samples [default: 2 × tolerance].
     #[arg(long, value_name = "LEN")]
     pub step: Option<f64>,
     /// Contacts shallower than this up to the limit are grazes (warning C009),
@@ -141,6 +142,11 @@ pub struct CheckArgs {
     /// graze / passes-through class and C009 for grazes).
     #[arg(long)]
     pub depth: bool,
+    /// Prove every stretch between sweep samples clear (or find the contact
+    /// the samples stepped over), so `certified` can read true; slower
+    /// (about 3-4x the sweep on assets with many near contacts).
+    #[arg(long)]
+    pub certify: bool,
     /// Do not test adjacent links against each other (joined by a joint, links
     /// without geometry bridged), as MoveIt, PyBullet and Genesis do by default:
     /// robot descriptions let neighbouring hulls overlap around the joint.
@@ -740,6 +746,7 @@ fn check(args: CheckArgs) -> i32 {
             skip_adjacent: args.skip_adjacent,
             graze: args.graze,
             depth: args.depth,
+            certify: args.certify,
             ..Default::default()
         }),
         simulate: match args.simulate.then(|| args.sim.options(Vec::new())) {

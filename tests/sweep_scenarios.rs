@@ -24,6 +24,16 @@ fn check_scenario(
     step_fraction: Option<f64>,
     tolerance_fraction: Option<f64>,
 ) -> Vec<String> {
+    check_scenario_with(urdf, step_fraction, tolerance_fraction, false)
+}
+
+/// [`check_scenario`], with the stretches between samples proven (`certify`).
+fn check_scenario_with(
+    urdf: &Path,
+    step_fraction: Option<f64>,
+    tolerance_fraction: Option<f64>,
+    certify: bool,
+) -> Vec<String> {
     let truth: Value = serde_json::from_str(
         &std::fs::read_to_string(urdf.parent().unwrap().join("truth.json")).unwrap(),
     )
@@ -35,6 +45,7 @@ fn check_scenario(
             tolerance: tolerance_fraction.map(|_| tolerance),
             step: step_fraction.map(|f| f * tolerance),
             depth: truth["options"]["depth"].as_bool().unwrap_or(false),
+            certify,
             ..SweepOptions::default()
         }),
         ..Default::default()
@@ -201,7 +212,12 @@ fn check_depth(
 }
 
 fn all_scenarios_match(step_fraction: Option<f64>, tolerance_fraction: Option<f64>) {
-    kind_matches("defaults", 15, step_fraction, tolerance_fraction, |_| true);
+    kind_matches(
+        "defaults",
+        15,
+        (step_fraction, tolerance_fraction, false),
+        |_| true,
+    );
 }
 
 /// Every scenario of `kind` (at least `least` of them) against its truth, but for the
@@ -209,8 +225,7 @@ fn all_scenarios_match(step_fraction: Option<f64>, tolerance_fraction: Option<f6
 fn kind_matches(
     kind: &str,
     least: usize,
-    step_fraction: Option<f64>,
-    tolerance_fraction: Option<f64>,
+    (step_fraction, tolerance_fraction, certify): (Option<f64>, Option<f64>, bool),
     keep: impl Fn(&str) -> bool,
 ) {
     let dir = tempfile::tempdir().unwrap();
@@ -219,7 +234,7 @@ fn kind_matches(
     assert_no_problems(
         urdfs
             .iter()
-            .flat_map(|u| check_scenario(u, step_fraction, tolerance_fraction))
+            .flat_map(|u| check_scenario_with(u, step_fraction, tolerance_fraction, certify))
             .filter(|p| keep(p))
             .collect(),
     );
@@ -245,6 +260,15 @@ fn every_analytic_scenario_matches_its_truth() {
 #[test]
 fn every_analytic_scenario_matches_its_truth_at_a_tolerance_of_1e_5_diagonal() {
     all_scenarios_match(None, Some(1e-5));
+}
+
+/// Proving the stretches between samples (`--certify`) changes no verdict of
+/// the analytic scenarios or of the open-shell family: none of their contacts
+/// hides between samples, and the proof finds none that is not there.
+#[test]
+fn every_analytic_scenario_matches_its_truth_under_certify() {
+    kind_matches("defaults", 15, (None, None, true), |_| true);
+    kind_matches("open_shells", 6, (None, None, true), |p| !known_defect(p));
 }
 
 /// The default step (twice the tolerance) is not a lucky one: sampling eight
@@ -289,7 +313,7 @@ fn known_defect(problem: &str) -> bool {
 }
 
 fn open_shells_match(tolerance_fraction: Option<f64>) {
-    kind_matches("open_shells", 6, None, tolerance_fraction, |p| {
+    kind_matches("open_shells", 6, (None, tolerance_fraction, false), |p| {
         !known_defect(p)
     });
 }
@@ -585,4 +609,131 @@ fn a_drawer_behind_a_door_opens_once_the_door_is_past_the_closed_form_angle() {
         "{}",
         c001.message
     );
+}
+
+/// A 0.2 mm blade on a slide passes a 0.2 mm bar 20.45 mm ahead of it: they
+/// overlap over 0.4 mm of travel, less than the 2 mm step of a 1 mm
+/// tolerance, and the samples land on either side of the overlap. Samples
+/// alone step over it, and say the direction rests on samples
+/// (`certified: false`); `certify` proves the stretches between them, and
+/// finds the contact inside one at its closed-form value.
+#[test]
+fn a_blade_thinner_than_the_step_passes_a_bar_unseen_by_samples_and_caught_by_the_proof() {
+    use articheck::scenario::builder::{AssetSpec, Cuboid, JointSpec};
+    use articheck::sweep::Status;
+    use articheck::sweep::proof::GapKind;
+    use glam::DVec3;
+    let (w, gap) = (2e-4, 20.45e-3);
+    let mut spec = AssetSpec {
+        name: "blade_and_bar".into(),
+        ..Default::default()
+    };
+    spec.link(
+        "frame",
+        vec![Cuboid::new(
+            DVec3::new(gap, -0.05, 0.045),
+            DVec3::new(gap + w, 0.05, 0.055),
+        )],
+    );
+    spec.link(
+        "blade",
+        vec![Cuboid::new(
+            DVec3::new(-w, -0.002, 0.03),
+            DVec3::new(0.0, 0.002, 0.07),
+        )],
+    );
+    spec.joint(
+        JointSpec::new("slide", "prismatic", "frame", "blade")
+            .axis(DVec3::X)
+            .limits(0.0, 0.05),
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let urdf = spec.write(tmp.path(), &serde_json::json!({})).unwrap();
+    let sweep = |certify| {
+        let report = check_file(
+            &urdf,
+            &CheckOptions {
+                sweep: Some(SweepOptions {
+                    tolerance: Some(1e-3),
+                    certify,
+                    ..SweepOptions::default()
+                }),
+                ..Default::default()
+            },
+        );
+        let sweeps = report.sweep.expect("swept").sweeps;
+        sweeps.into_iter().find(|s| s.joint == "slide").unwrap()
+    };
+    let sampled = sweep(false);
+    assert!(
+        sampled.first_contact.upper.is_none(),
+        "the premise: samples step over the bar ({:?})",
+        sampled.first_contact.upper
+    );
+    assert!(!sampled.certified.upper);
+    let why = sampled.uncertified.upper.as_ref().unwrap();
+    assert_eq!(why.reason, GapKind::Sampled);
+    assert_eq!(why.links, Some(["blade".to_string(), "frame".to_string()]));
+    let proven = sweep(true);
+    let first = proven
+        .first_contact
+        .upper
+        .as_ref()
+        .expect("the proof finds it");
+    assert!(
+        (first.q - gap).abs() < 1e-6,
+        "the blade meets the bar at {}, closed form {gap}",
+        first.q
+    );
+    assert_eq!(proven.status.upper, Status::LimitPastContact);
+    assert!(proven.certified.upper, "{:?}", proven.uncertified.upper);
+    assert!(
+        proven.certified.lower,
+        "nothing to sweep below the reference"
+    );
+}
+
+/// A direction that runs out of samples says so: `not-swept`, `free` ending
+/// where it stopped (not at the end of the search, which it never reached),
+/// C007 for that direction, and `sample-limit` as the reason it is not
+/// certified. Before, it read `free-past-limit` to the end of its range.
+#[test]
+fn a_direction_out_of_samples_is_not_swept_from_where_it_stopped() {
+    use articheck::sweep::Status;
+    use articheck::sweep::proof::GapKind;
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/hinge_pin/hinge_pin.urdf");
+    let report = check_file(
+        &urdf,
+        &CheckOptions {
+            sweep: Some(SweepOptions {
+                max_samples: 20,
+                ..SweepOptions::default()
+            }),
+            ..Default::default()
+        },
+    );
+    let s = &report.sweep.as_ref().unwrap().sweeps[0];
+    assert_eq!(s.status.upper, Status::NotSwept, "{s:?}");
+    let [_, stopped] = s.free.unwrap();
+    let [_, end] = s.searched.unwrap();
+    let [_, limit] = s.declared.unwrap();
+    assert!(
+        stopped > s.reference && stopped < limit && limit < end,
+        "{s:?}"
+    );
+    let why = s.uncertified.upper.as_ref().unwrap();
+    assert_eq!(why.reason, GapKind::SampleLimit);
+    assert_eq!(why.stretch, Some([stopped, end]));
+    let c007: Vec<_> = report
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == "C007")
+        .collect();
+    assert_eq!(c007.len(), 1, "{:?}", report.diagnostics);
+    assert!(
+        c007[0].message.contains("upper: the sweep gave up after"),
+        "{}",
+        c007[0].message
+    );
+    assert!(report.diagnostics.iter().all(|d| d.code != "C006"));
 }

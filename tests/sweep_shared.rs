@@ -44,15 +44,7 @@ fn every_shared_asset_sweeps_without_error() {
     };
     let files = urdfs(&root);
     assert!(files.len() >= 22, "{files:?}");
-    // Two threads: the machines have two cores and PR2 dominates.
-    let reports: Vec<AssetReport> = std::thread::scope(|s| {
-        let (a, b): (Vec<_>, Vec<_>) = files.iter().enumerate().partition(|(i, _)| i % 2 == 0);
-        let ha = s.spawn(move || a.into_iter().map(|(_, f)| sweep(f)).collect::<Vec<_>>());
-        let hb = s.spawn(move || b.into_iter().map(|(_, f)| sweep(f)).collect::<Vec<_>>());
-        let mut v = ha.join().unwrap();
-        v.extend(hb.join().unwrap());
-        v
-    });
+    let reports: Vec<AssetReport> = on_two_threads(&files, sweep);
     for r in &reports {
         assert_ne!(
             r.status,
@@ -109,6 +101,114 @@ fn every_shared_asset_sweeps_without_error() {
     }
 }
 
+/// Runs `f` on every file, on two threads (the machines have two cores), each
+/// taking the next file when done with one: a few assets (the box with
+/// resting flaps, PR2) cost more than all the others.
+fn on_two_threads<T: Send>(files: &[PathBuf], f: impl Fn(&Path) -> T + Sync) -> Vec<T> {
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let out: Mutex<Vec<Option<T>>> = Mutex::new((0..files.len()).map(|_| None).collect());
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(file) = files.get(i) else { break };
+                    let r = f(file);
+                    out.lock().unwrap()[i] = Some(r);
+                }
+            });
+        }
+    });
+    out.into_inner()
+        .unwrap()
+        .into_iter()
+        .map(|r| r.expect("every file run"))
+        .collect()
+}
+
+/// The sampling argument and the proof, checked against each other on real
+/// assets: sampling eight times finer than the default (a step of a
+/// tolerance / 8) finds every first contact the default finds, within 1e-6,
+/// and no other; under `certify` every direction says whether it is proven,
+/// and why not when it is not, with the stretch it left to samples inside
+/// the searched range. The proof must hold on a good share of the corpus:
+/// 117 of its 242 directions when this was written (the rest are mostly
+/// C008 pairs nothing tests, and flush parts sliding on each other).
+#[test]
+fn an_eighth_of_the_tolerance_step_finds_the_default_first_contacts_and_certify_says_why_not() {
+    let Some(root) = common::shared_assets() else {
+        return;
+    };
+    let files = urdfs(&root);
+    let runs = on_two_threads(&files, |f| {
+        let proven = sweep_with(
+            f,
+            SweepOptions {
+                certify: true,
+                ..Default::default()
+            },
+        );
+        let tol = proven.sweep.as_ref().unwrap().sweep_setup.tolerance;
+        let fine = sweep_with(
+            f,
+            SweepOptions {
+                step: Some(tol / 8.0),
+                ..Default::default()
+            },
+        );
+        (proven, fine)
+    });
+    let mut certified = 0;
+    for (proven, fine) in &runs {
+        let name = proven.asset.display();
+        let (a, b) = (proven.sweep.as_ref().unwrap(), fine.sweep.as_ref().unwrap());
+        for (s, t) in a.sweeps.iter().zip(&b.sweeps) {
+            for (d, c, f) in [
+                ("upper", &s.first_contact.upper, &t.first_contact.upper),
+                ("lower", &s.first_contact.lower, &t.first_contact.lower),
+            ] {
+                match (c, f) {
+                    (None, None) => {}
+                    (Some(c), Some(f)) => assert!(
+                        (c.q - f.q).abs() < 1e-6,
+                        "{name} {} {d}: {} at the default step, {} at tolerance / 8",
+                        s.joint,
+                        c.q,
+                        f.q
+                    ),
+                    _ => panic!("{name} {} {d}: {c:?} against {f:?}", s.joint),
+                }
+            }
+            for (d, ok, why) in [
+                ("upper", s.certified.upper, &s.uncertified.upper),
+                ("lower", s.certified.lower, &s.uncertified.lower),
+            ] {
+                assert_eq!(ok, why.is_none(), "{name} {} {d}: {why:?}", s.joint);
+                certified += usize::from(ok);
+                let Some(why) = why else { continue };
+                assert_eq!(
+                    why.stretch.is_none(),
+                    s.reason.is_some(),
+                    "{name} {} {d}: {why:?}",
+                    s.joint
+                );
+                if let (Some([from, to]), Some([lo, hi])) = (why.stretch, s.searched) {
+                    for q in [from, to] {
+                        assert!(
+                            q >= lo - 1e-9 && q <= hi + 1e-9,
+                            "{name} {} {d}: {why:?} outside {lo}..{hi}",
+                            s.joint
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(certified >= 100, "{certified} directions certified");
+}
+
 fn depth_options() -> SweepOptions {
     SweepOptions {
         depth: true,
@@ -126,18 +226,7 @@ fn under_depth_every_rest_pair_on_every_shared_asset_is_measured() {
         return;
     };
     let files = urdfs(&root);
-    let reports: Vec<AssetReport> = std::thread::scope(|s| {
-        let (a, b): (Vec<_>, Vec<_>) = files.iter().enumerate().partition(|(i, _)| i % 2 == 0);
-        let run = |v: Vec<(usize, &PathBuf)>| {
-            v.into_iter()
-                .map(|(_, f)| sweep_with(f, depth_options()))
-                .collect::<Vec<_>>()
-        };
-        let (ha, hb) = (s.spawn(move || run(a)), s.spawn(move || run(b)));
-        let mut v = ha.join().unwrap();
-        v.extend(hb.join().unwrap());
-        v
-    });
+    let reports: Vec<AssetReport> = on_two_threads(&files, |f| sweep_with(f, depth_options()));
     for r in &reports {
         let name = r.asset.display();
         assert!(

@@ -28,8 +28,11 @@ def main():
     ap.add_argument("--python", required=True)
     ap.add_argument("--articheck", default="target/release/articheck")
     ap.add_argument("--runs", type=int, default=3)
-    ap.add_argument("extra", nargs="*")
-    a = ap.parse_args()
+    # Everything after `--` goes to articheck (argparse alone rejects `-- --flag`).
+    argv = sys.argv[1:]
+    extra = argv[argv.index("--") + 1:] if "--" in argv else []
+    a = ap.parse_args(argv[: len(argv) - len(extra) - (1 if extra else 0)])
+    a.extra = extra
     urdfs = sorted(
         os.path.join(d, f) for d, _, fs in os.walk(a.assets, followlinks=True) for f in fs if f.endswith(".urdf")
     )

@@ -196,6 +196,8 @@ def check(
     tolerance: Optional[float] = None,
     step: Optional[float] = None,
     skip_adjacent: bool = False,
+    depth: bool = False,
+    certify: bool = False,
     jobs: Optional[int] = None,
     deny: Optional[str] = None,
     timeout: Optional[float] = None,
@@ -217,6 +219,9 @@ def check(
       touching (default 0.0005 x the bounding-box diagonal).
     - ``step``: ``--step LEN``, largest surface displacement between sweep samples (default 2 x tolerance).
     - ``skip_adjacent``: ``--skip-adjacent``, leave out pairs of links joined by a joint (robots).
+    - ``depth``: ``--depth``, measure contact depth (open-shell rest pairs tested, contacts classed).
+    - ``certify``: ``--certify``, prove the stretches between sweep samples, so that a sweep's
+      ``certified`` reads true where nothing was left to the samples.
     - ``jobs``: ``--jobs N``, assets checked at once (default: the number of cores).
     - ``deny="warnings"``: ``--deny warnings``, warnings fail too.
     - ``timeout``: ``--timeout SECS``, give up on an asset (status ``"error"``).
@@ -237,6 +242,8 @@ def check(
         tolerance=tolerance,
         step=step,
         skip_adjacent=skip_adjacent,
+        depth=depth,
+        certify=certify,
         jobs=jobs,
         deny=deny,
         timeout=timeout,

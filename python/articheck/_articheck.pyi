@@ -25,6 +25,8 @@ def check(
     tolerance: Optional[float] = None,
     step: Optional[float] = None,
     skip_adjacent: bool = False,
+    depth: bool = False,
+    certify: bool = False,
     jobs: Optional[int] = None,
     deny: Optional[str] = None,
     timeout: Optional[float] = None,

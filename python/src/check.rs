@@ -19,8 +19,9 @@ use std::time::Duration;
 /// per asset, in input order: the `assets[i]` objects of `articheck check --format json`.
 #[pyfunction]
 #[pyo3(signature = (
-    paths, *, sweep = true, tolerance = None, step = None, skip_adjacent = false, jobs = None,
-    deny = None, timeout = None, packages = None, sandbox = false, asset_root = None
+    paths, *, sweep = true, tolerance = None, step = None, skip_adjacent = false, depth = false,
+    certify = false, jobs = None, deny = None, timeout = None, packages = None, sandbox = false,
+    asset_root = None
 ))]
 #[allow(clippy::too_many_arguments)] // one per CLI flag, as keyword-only Python arguments
 pub fn check(
@@ -30,6 +31,8 @@ pub fn check(
     tolerance: Option<f64>,
     step: Option<f64>,
     skip_adjacent: bool,
+    depth: bool,
+    certify: bool,
     jobs: Option<usize>,
     deny: Option<String>,
     timeout: Option<f64>,
@@ -74,6 +77,8 @@ pub fn check(
             tolerance: options::length("tolerance", tolerance)?,
             step: options::length("step", step)?,
             skip_adjacent,
+            depth,
+            certify,
             ..Default::default()
         }),
         ..Default::default()

@@ -47,6 +47,16 @@ def test_scenarios_match_the_cli_with_cli_flags(cli, scenarios):
         assert r.sweeps == [] and r.sweep_setup is None
 
 
+def test_depth_and_certify_match_the_cli(cli, scenarios):
+    expected = cli_json(cli, "check", "--format", "json", "--depth", "--certify", scenarios)["assets"]
+    reports = articheck.check(scenarios, depth=True, certify=True)
+    for r, e in zip(reports, expected):
+        assert without_timing(r.to_dict()) == without_timing(e), r.asset
+    sweeps = [s for r in reports for s in r.sweeps]
+    assert any(s["certified"]["upper"] for s in sweeps)
+    assert all(s["certified"][d] == (s["uncertified"][d] is None) for s in sweeps for d in ("upper", "lower"))
+
+
 def test_one_file_gives_one_report_with_typed_fields(scenarios):
     urdf = scenarios / "lid_past_contact" / "lid_past_contact.urdf"
     r = articheck.check(urdf)

@@ -204,11 +204,19 @@ fn range(r: Option<[f64; 2]>) -> String {
 pub fn sweep_table(sweep: &crate::sweep::SweepReport, style: Style) -> String {
     let mut out = String::new();
     let setup = &sweep.sweep_setup;
+    let swept: Vec<bool> = sweep
+        .sweeps
+        .iter()
+        .filter(|s| s.reason.is_none())
+        .flat_map(|s| [s.certified.upper, s.certified.lower])
+        .collect();
     let _ = writeln!(
         out,
-        "  sweep: tolerance {:.3e}, {} rest contact(s), {:.1} ms (setup {:.1} ms)",
+        "  sweep: tolerance {:.3e}, {} rest contact(s), {}/{} directions certified, {:.1} ms (setup {:.1} ms)",
         setup.tolerance,
         sweep.rest_contacts.len(),
+        swept.iter().filter(|c| **c).count(),
+        swept.len(),
         setup.time_ms + sweep.sweeps.iter().map(|s| s.time_ms).sum::<f64>(),
         setup.time_ms
     );

@@ -28,6 +28,11 @@ pub struct Motion {
 }
 
 impl Motion {
+    /// Bound on the speed of point `p` of the link (link frame, world units).
+    pub fn point_speed(&self, p: DVec3) -> f64 {
+        point_speed(&self.chain, p, self.unit, self.span)
+    }
+
     /// Bound on the speed (world units per unit of joint travel) of every point
     /// of a box in the link frame. One joint: the speed is convex in the point,
     /// so its largest value is at a corner. Longer chains: the speed at the
@@ -35,17 +40,36 @@ impl Motion {
     /// [`point_speed`] (each revolute term is a distance, 1-Lipschitz, times its gain).
     fn box_speed(&self, mins: Vec3, maxs: Vec3) -> f64 {
         if let [joint] = self.chain.as_slice() {
+            if !joint.rotational {
+                return joint.gain * self.unit;
+            }
+            // The distance from the axis, squared, is convex: its largest value
+            // over the box is at a corner, built from one corner's offset and
+            // the three projected edges (one square root, not eight).
             let (lo, hi) = (mins.as_dvec3(), maxs.as_dvec3());
-            return (0..8)
-                .map(|i| {
-                    let corner = DVec3::new(
-                        if i & 1 == 0 { lo.x } else { hi.x },
-                        if i & 2 == 0 { lo.y } else { hi.y },
-                        if i & 4 == 0 { lo.z } else { hi.z },
-                    );
-                    point_speed(std::slice::from_ref(joint), corner, self.unit, self.span)
-                })
-                .fold(0.0, f64::max);
+            let flat = |v: DVec3| v - joint.axis * v.dot(joint.axis);
+            let base = flat(lo - joint.origin);
+            let size = hi - lo;
+            let [ex, ey, ez] = [
+                flat(DVec3::X * size.x),
+                flat(DVec3::Y * size.y),
+                flat(DVec3::Z * size.z),
+            ];
+            let mut far: f64 = 0.0;
+            for i in 0..8 {
+                let mut w = base;
+                if i & 1 != 0 {
+                    w += ex;
+                }
+                if i & 2 != 0 {
+                    w += ey;
+                }
+                if i & 4 != 0 {
+                    w += ez;
+                }
+                far = far.max(w.length_squared());
+            }
+            return joint.gain * far.sqrt();
         }
         let centre = ((mins + maxs) * 0.5).as_dvec3();
         let half = ((maxs - mins) * 0.5).as_dvec3().length();
@@ -85,13 +109,25 @@ pub fn meshes_apart(
     let near = a.bvh().leaf_pairs(b.bvh(), |na, nb| {
         let (ba, bb) = (na.aabb(), nb.aabb());
         let gap = b_in_a.box_gap(&ba, &bb).max(a_in_b.box_gap(&bb, &ba)) - slack;
-        (gap as f64) < reach(&ba, &bb)
+        let d = reach(&ba, &bb);
+        // A large triangle's box meets much of a dense mesh; its plane keeps
+        // only the band within reach (as in `meshes_intersect`).
+        let (sa, sb) = (ba.extents().length_squared(), bb.extents().length_squared());
+        (gap as f64) < d
+            && na
+                .leaf_data()
+                .filter(|_| sa > 4.0 * sb)
+                .is_none_or(|ia| b_in_a.near_plane(&bb, a, ia, slack, d as f32))
+            && nb
+                .leaf_data()
+                .filter(|_| sb > 4.0 * sa)
+                .is_none_or(|ib| a_in_b.near_plane(&ba, b, ib, slack, d as f32))
     });
     for (ia, ib) in near {
         let ((ta, la, ha), (tb, lb, hb)) = leaves.get(ia, ib);
         let d = reach(&a.triangle(ia).local_aabb(), &b.triangle(ib).local_aabb());
         let box_gap = (la - hb).max(lb - ha).max(DVec3::ZERO).length();
-        if box_gap < d && triangle_distance(&ta, &tb) < d {
+        if box_gap < d && !triangles_apart(&ta, &tb, d) {
             return false;
         }
     }
@@ -121,6 +157,30 @@ pub fn meshes_within(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3, d: 
         }
     }
     false
+}
+
+/// Whether two closed triangles are at least `d` apart. The gap between
+/// their extents along either one's normal bounds the distance from below and
+/// decides most neighbouring faces (flush panels, a part beside its frame)
+/// without the fifteen feature distances.
+pub fn triangles_apart(t1: &[DVec3; 3], t2: &[DVec3; 3], d: f64) -> bool {
+    let separated_along = |n: DVec3| {
+        let len = n.length();
+        if len <= f64::MIN_POSITIVE || !len.is_finite() {
+            return false;
+        }
+        let n = n / len;
+        let span = |t: &[DVec3; 3]| {
+            let k = t.map(|p| p.dot(n));
+            (k[0].min(k[1]).min(k[2]), k[0].max(k[1]).max(k[2]))
+        };
+        let ((a0, a1), (b0, b1)) = (span(t1), span(t2));
+        // Less the rounding of the projections.
+        let rounding = 1e-12 * (1.0 + a0.abs().max(a1.abs()).max(b0.abs()).max(b1.abs()));
+        (b0 - a1).max(a0 - b1) - rounding >= d
+    };
+    let normal = |t: &[DVec3; 3]| (t[1] - t[0]).cross(t[2] - t[0]);
+    separated_along(normal(t1)) || separated_along(normal(t2)) || triangle_distance(t1, t2) >= d
 }
 
 /// Distance between two closed triangles: 0 if they meet, else the least of the

@@ -67,11 +67,25 @@ impl BoxFrame {
     /// have boxes that overlap a whole dense mesh; the plane prunes all of it but
     /// the band the panel actually cuts.
     #[inline]
-    fn crosses_plane(&self, inner: &Aabb, mesh: &TriMesh, i: u32, slack: f32) -> bool {
+    pub(super) fn crosses_plane(&self, inner: &Aabb, mesh: &TriMesh, i: u32, slack: f32) -> bool {
+        self.near_plane(inner, mesh, i, slack, 0.0)
+    }
+
+    /// Whether `inner` comes within `margin` of the plane of triangle `i`
+    /// of `mesh`: farther, nothing in it is that near the triangle.
+    #[inline]
+    pub(super) fn near_plane(
+        &self,
+        inner: &Aabb,
+        mesh: &TriMesh,
+        i: u32,
+        slack: f32,
+        margin: f32,
+    ) -> bool {
         let t = mesh.triangle(i);
         let n = (t.b - t.a).cross(t.c - t.a);
         let (centre, half) = self.carry(inner);
-        n.dot(centre - t.a).abs() <= n.abs().dot(half + Vec3::splat(slack))
+        n.dot(centre - t.a).abs() <= n.abs().dot(half + Vec3::splat(slack)) + n.length() * margin
     }
 }
 

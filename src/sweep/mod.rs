@@ -15,6 +15,7 @@ pub mod depth;
 pub mod exact;
 pub mod limit_continuous;
 pub mod material;
+pub mod proof;
 pub mod rest;
 pub mod rules;
 pub mod speed;
@@ -42,7 +43,8 @@ pub struct SweepOptions {
     /// the tolerance: two 1 mm panels passing each other overlap during 2 mm of
     /// relative travel, so no sample pair can straddle the overlap.
     pub step: Option<f64>,
-    /// Samples per direction before giving up on a direction (then reported).
+    /// Samples per direction before giving up on it: its status is then
+    /// `not-swept`, `free` ends where it stopped, C007 says so.
     pub max_samples: usize,
     /// Leave out pairs of adjacent links (MoveIt's "Adjacent": joined by a joint,
     /// bridging links without geometry), whose hulls robot descriptions let
@@ -57,6 +59,9 @@ pub struct SweepOptions {
     /// left out (C008), and every contact gets a depth profile, a class
     /// (graze or passes-through) and, for grazes, C009 instead of C001.
     pub depth: bool,
+    /// Prove the stretches between samples that no clearance certificate
+    /// covers ([`proof`]); without it they are reported as sampled.
+    pub certify: bool,
     /// Test every pair whose relative pose changes, without the broad phase
     /// ([`broad`]): the same results, slower; for checking the broad phase.
     pub every_pair: bool,
@@ -71,6 +76,7 @@ impl Default for SweepOptions {
             skip_adjacent: false,
             graze: None,
             depth: false,
+            certify: false,
             every_pair: false,
         }
     }
@@ -203,6 +209,14 @@ impl JointSweep {
                 upper: None,
                 lower: None,
             },
+            certified: Directions {
+                upper: false,
+                lower: false,
+            },
+            uncertified: Directions {
+                upper: Some(not_swept()),
+                lower: Some(not_swept()),
+            },
             reason: None,
             moving_links: Vec::new(),
             tolerance_q: 0.0,
@@ -212,6 +226,15 @@ impl JointSweep {
             time_ms: 0.0,
             tested: Vec::new(),
         }
+    }
+}
+
+fn not_swept() -> proof::Uncertified {
+    proof::Uncertified {
+        reason: proof::GapKind::NotSwept,
+        links: None,
+        stretch: None,
+        intervals: 0,
     }
 }
 
@@ -241,6 +264,12 @@ pub struct JointSweep {
     /// ancestor of this one): that joint, and from which value it lets this one reach its
     /// limit. `null` for a direction stopped by anything else, or not stopped.
     pub blocked_by: Directions<Option<BlockedBy>>,
+    /// Per direction, whether every stretch up to its first contact (or its
+    /// end) was proven clear of every tested pair, not only seen clear at
+    /// the samples ([`proof`]).
+    pub certified: Directions<bool>,
+    /// Per direction not certified, the first stretch left to samples and why.
+    pub uncertified: Directions<Option<proof::Uncertified>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
     pub moving_links: Vec<String>,
@@ -747,6 +776,70 @@ struct Hit {
     test: PairTest,
 }
 
+/// What one search along a direction found: the first contact, and what of
+/// the way there rests on samples alone.
+struct Search {
+    hit: Option<(f64, Hit)>,
+    gaps: proof::Gaps,
+    /// Where the search gave up, out of samples, short of its end.
+    gave_up: Option<f64>,
+}
+
+/// A contact located by bisection: colliding at `q`, all clear at `free`.
+struct Bracket {
+    q: f64,
+    free: f64,
+    hit: Hit,
+}
+
+/// Per probe of one search: its clearance certificate, how far the sweep is
+/// shown clear of it by certificates and proofs, and how long a probe found
+/// as good as touching is left to samples before its proof is tried again
+/// (doubling while it stays so: two parts sliding on each other would
+/// otherwise cost every split of every interval).
+struct SearchState {
+    dir: f64,
+    certificates: Vec<Certificate>,
+    proven: Vec<f64>,
+    open_wait: Vec<(usize, usize)>,
+    gaps: proof::Gaps,
+}
+
+impl SearchState {
+    fn new(probes: usize, from: f64, dir: f64, target: f64) -> SearchState {
+        let start = Certificate {
+            q: from,
+            travel: 0.0,
+            target,
+            wait: 1,
+            due: 0,
+        };
+        SearchState {
+            dir,
+            certificates: vec![start; probes],
+            proven: vec![from; probes],
+            open_wait: vec![(1, 0); probes],
+            gaps: proof::Gaps::default(),
+        }
+    }
+
+    /// Whether `x` is at or past `y` in the search's direction.
+    fn beyond(&self, x: f64, y: f64) -> bool {
+        (x - y) * self.dir >= 0.0
+    }
+
+    /// The farther of `x` and `y` in the search's direction.
+    fn farther(&self, x: f64, y: f64) -> f64 {
+        if self.beyond(x, y) { x } else { y }
+    }
+
+    fn prove_to(&mut self, i: usize, q: f64) {
+        if self.beyond(q, self.proven[i]) {
+            self.proven[i] = q;
+        }
+    }
+}
+
 /// Where a probe was last measured, and how far the joint may travel from
 /// there (either way) before the probe could fire.
 #[derive(Clone, Copy)]
@@ -783,7 +876,7 @@ impl Certificate {
 /// nothing past `cap` is needed; `per_unit` converts world units to travel at
 /// the fastest surface speed.
 #[derive(Clone, Copy)]
-struct Bounds {
+pub(crate) struct Bounds {
     floor: f64,
     cap: f64,
     per_unit: f64,
@@ -842,6 +935,7 @@ impl JointContext<'_> {
         let mut depths = [Penetration::default(), Penetration::default()];
         let mut classes = [ContactClass::None, ContactClass::None];
         let mut blocked: [Option<BlockedBy>; 2] = [None, None];
+        let mut uncertified: [Option<proof::Uncertified>; 2] = [None, None];
         let graze = self
             .options
             .graze
@@ -854,7 +948,19 @@ impl JointContext<'_> {
                 free[d] = r;
                 continue;
             }
-            match self.first_contact(ji, &pairs, &motions, r, end, per_unit) {
+            let search = self.first_contact(ji, &pairs, &motions, r, end, per_unit);
+            uncertified[d] = search.gaps.first.map(|g| proof::Uncertified {
+                reason: g.kind,
+                links: g.links.map(|(a, b)| self.moving_first(ji, a, b)),
+                stretch: Some([g.from, g.to]),
+                intervals: search.gaps.intervals,
+            });
+            if let Some(stopped) = search.gave_up {
+                free[d] = stopped;
+                status[d] = Status::NotSwept;
+                continue;
+            }
+            match search.hit {
                 None => {
                     status[d] = if (end - limit).abs() > CLASSIFY_SLACK * out.tolerance_q {
                         Status::FreePastLimit
@@ -916,6 +1022,15 @@ impl JointContext<'_> {
                 lower: classes[0],
             });
         }
+        out.certified = Directions {
+            upper: uncertified[1].is_none(),
+            lower: uncertified[0].is_none(),
+        };
+        let [lower_u, upper_u] = uncertified;
+        out.uncertified = Directions {
+            upper: upper_u,
+            lower: lower_u,
+        };
         let [lower_b, upper_b] = blocked;
         out.blocked_by = Directions {
             upper: upper_b,
@@ -981,13 +1096,16 @@ impl JointContext<'_> {
             .collect();
         if self
             .first_contact(ji, &others, motions, r, limit, per_unit)
+            .hit
             .is_some()
         {
             return verdict(None);
         }
         let clear = |this: &mut Self, v: f64| {
             this.reference[k] = v;
-            let hit = this.first_contact(ji, pairs, motions, r, limit, per_unit);
+            let hit = this
+                .first_contact(ji, pairs, motions, r, limit, per_unit)
+                .hit;
             this.reference[k] = rk;
             hit.is_none()
         };
@@ -1171,14 +1289,7 @@ impl JointContext<'_> {
                 out.max_depth = depth;
                 out.q_at_max = Some(q);
                 out.point = pair.map(|(.., at)| (at / scale).to_array());
-                out.links = pair.map(|(x, y, _)| {
-                    let moving = self.kin.moving_links(ji);
-                    let (m, o) = if moving.contains(&x) { (x, y) } else { (y, x) };
-                    [
-                        self.kin.link_names[m].clone(),
-                        self.kin.link_names[o].clone(),
-                    ]
-                });
+                out.links = pair.map(|(x, y, _)| self.moving_first(ji, x, y));
             }
             if out.q_beyond_graze.is_none() && d > graze_w {
                 // Refine between the last shallow sample and this one.
@@ -1542,31 +1653,31 @@ impl JointContext<'_> {
         from: f64,
         to: f64,
         per_unit: f64,
-    ) -> Option<(f64, Hit)> {
+    ) -> Search {
         let dir = (to - from).signum();
         let probes: Vec<Probe> = pairs.iter().flat_map(|p| p.probes()).collect();
         let step = self.step_w * per_unit;
         let mut q = self.reference.to_vec();
         let mut last_free = from;
         let mut samples = 0;
-        let mut certificates = vec![
-            Certificate {
-                q: from,
-                travel: 0.0,
-                target: INITIAL_TARGET_STEPS * step,
-                wait: 1,
-                due: 0,
-            };
-            probes.len()
-        ];
-        let mut active: Vec<Probe> = Vec::with_capacity(probes.len());
+        let mut st = SearchState::new(probes.len(), from, dir, INITIAL_TARGET_STEPS * step);
+        if let Some(p) = pairs
+            .iter()
+            .find(|p| matches!(p, PairTest::AwayFromRest(..)))
+        {
+            let untested = proof::GapKind::UntestedRestPair;
+            st.gaps.note(untested, Some(p.links()), from, to);
+            st.gaps.end_interval();
+        }
+        let mut active: Vec<usize> = Vec::with_capacity(probes.len());
+        let mut active_probes: Vec<Probe> = Vec::with_capacity(probes.len());
         q[ji] = from;
         self.world.pose_links(&q);
         loop {
             let left = (to - last_free).abs();
             let mut horizon = f64::INFINITY;
             for (i, &p) in probes.iter().enumerate() {
-                let c = certificates[i];
+                let c = st.certificates[i];
                 if c.remaining(last_free) < step && samples >= c.due {
                     // Measured at `last_free`, where the world is posed.
                     let bounds = Bounds {
@@ -1575,9 +1686,13 @@ impl JointContext<'_> {
                         per_unit,
                         away: (last_free - self.reference[ji]) * dir > 0.0,
                     };
-                    certificates[i] = self.certify(p, &c, last_free, samples, motions, bounds);
+                    let c = self.certify(p, &c, last_free, samples, motions, bounds);
+                    if c.travel > 0.0 {
+                        st.prove_to(i, c.q + dir * c.travel);
+                    }
+                    st.certificates[i] = c;
                 }
-                horizon = horizon.min(certificates[i].remaining(last_free));
+                horizon = horizon.min(st.certificates[i].remaining(last_free));
             }
             let advance = horizon.max(step).min(left);
             // Clamped, so the last sample lands on `to` exactly.
@@ -1588,24 +1703,149 @@ impl JointContext<'_> {
             };
             active.clear();
             active.extend(
-                probes
-                    .iter()
-                    .zip(&certificates)
-                    .filter(|(_, c)| c.remaining(last_free) <= advance)
-                    .map(|(p, _)| *p),
+                (0..probes.len()).filter(|&i| st.certificates[i].remaining(last_free) <= advance),
             );
+            active_probes.clear();
+            active_probes.extend(active.iter().map(|&i| probes[i]));
             q[ji] = next;
             self.world.pose_links(&q);
-            if let Some(hit) = self.colliding(&active) {
-                // Probes certified through `next` are clear on the whole bracket.
-                return Some(self.bisect(ji, &active, last_free, next, hit));
+            // Probes certified through `next` are clear on the whole bracket.
+            let found = match self.colliding(&active_probes) {
+                Some(hit) => Some(self.bisect(ji, &active_probes, last_free, next, hit)),
+                // Clear at both ends: prove what no certificate covered in between.
+                None => self
+                    .prove_active(
+                        ji,
+                        (&probes, &active),
+                        (last_free, next),
+                        &mut st,
+                        samples,
+                        motions,
+                        per_unit,
+                    )
+                    .map(|(lo, at, hit)| self.bisect(ji, &active_probes, lo, at, hit)),
+            };
+            if let Some(mut found) = found {
+                // Nothing before the contact may rest on samples either: a brief
+                // contact inside the bracket would come first. Proven up to a
+                // tolerance travel before it: the surfaces meeting there close
+                // to 0 apart, which no finite split separates, and a contact
+                // that much earlier reads the same (`CLASSIFY_SLACK`).
+                let tol_q = self.tol_w as f64 * per_unit;
+                while let Some((lo, at, hit)) = self.prove_active(
+                    ji,
+                    (&probes, &active),
+                    (last_free, found.free - dir * tol_q),
+                    &mut st,
+                    samples,
+                    motions,
+                    per_unit,
+                ) {
+                    found = self.bisect(ji, &active_probes, lo, at, hit);
+                }
+                return Search {
+                    hit: Some((found.q, found.hit)),
+                    gaps: st.gaps,
+                    gave_up: None,
+                };
             }
+            q[ji] = next;
+            self.world.pose_links(&q);
             samples += 1;
-            if next == to || samples >= self.options.max_samples {
-                return None;
+            if next == to {
+                return Search {
+                    hit: None,
+                    gaps: st.gaps,
+                    gave_up: None,
+                };
+            }
+            if samples >= self.options.max_samples {
+                // What the search did not reach matters more than what it
+                // left to samples on the way.
+                st.gaps.first = None;
+                st.gaps.note(proof::GapKind::SampleLimit, None, next, to);
+                st.gaps.end_interval();
+                return Search {
+                    hit: None,
+                    gaps: st.gaps,
+                    gave_up: Some(next),
+                };
             }
             last_free = next;
         }
+    }
+
+    /// Proves the `active` probes clear from where each is proven up to `b`
+    /// (the end of the interval that starts at `from`), all of them found
+    /// clear at `b`; without `--certify`, notes what only samples saw. The
+    /// earliest contact a proof finds inside, as `(proven up to, colliding
+    /// at, hit)`. The world is left posed anywhere.
+    #[allow(clippy::too_many_arguments)]
+    fn prove_active(
+        &mut self,
+        ji: usize,
+        (probes, active): (&[Probe], &[usize]),
+        (from, b): (f64, f64),
+        st: &mut SearchState,
+        samples: usize,
+        motions: &HashMap<usize, Motion>,
+        per_unit: f64,
+    ) -> Option<(f64, f64, Hit)> {
+        let mut q = self.reference.to_vec();
+        let mut missed: Option<(f64, f64, Hit)> = None;
+        let mut moved = true;
+        for &i in active {
+            if st.beyond(st.proven[i], b) {
+                continue;
+            }
+            let p = probes[i];
+            if matches!(p.pair, PairTest::AwayFromRest(..)) {
+                // Never tested: the whole direction is already noted as such.
+                continue;
+            }
+            let unproven = if !self.options.certify {
+                Some(proof::GapKind::Sampled)
+            } else if samples < st.open_wait[i].1 {
+                Some(p.too_close())
+            } else {
+                None
+            };
+            if let Some(kind) = unproven {
+                let start = st.farther(from, st.proven[i]);
+                st.gaps.note(kind, Some(p.pair.links()), start, b);
+                st.proven[i] = b;
+                continue;
+            }
+            if moved {
+                q[ji] = b;
+                self.world.pose_links(&q);
+            }
+            let proof = self.prove(ji, p, (st.proven[i], b), &mut q, motions, per_unit);
+            moved = true;
+            let wait = st.open_wait[i].0;
+            match proof {
+                proof::Proof::Clear(through) => {
+                    if st.beyond(through, b) && through != b {
+                        let c = &mut st.certificates[i];
+                        (c.q, c.travel) = (b, (through - b).abs());
+                    }
+                    st.prove_to(i, through);
+                    st.open_wait[i] = (1, samples);
+                }
+                proof::Proof::Open(at) => {
+                    st.open_wait[i] = ((2 * wait).min(MAX_REMEASURE_WAIT), samples + wait);
+                    st.gaps.note(p.too_close(), Some(p.pair.links()), at, b);
+                    st.proven[i] = b;
+                }
+                proof::Proof::Hit(lo, at, hit) => {
+                    if missed.as_ref().is_none_or(|m| st.beyond(m.1, at)) {
+                        missed = Some((lo, at, hit));
+                    }
+                }
+            }
+        }
+        st.gaps.end_interval();
+        missed
     }
 
     fn bisect(
@@ -1615,7 +1855,7 @@ impl JointContext<'_> {
         mut free: f64,
         mut hit_q: f64,
         mut hit: Hit,
-    ) -> (f64, Hit) {
+    ) -> Bracket {
         let mut q = self.reference.to_vec();
         while (hit_q - free).abs() > RESOLUTION {
             let mid = 0.5 * (free + hit_q);
@@ -1632,7 +1872,11 @@ impl JointContext<'_> {
                 None => free = mid,
             }
         }
-        (hit_q, hit)
+        Bracket {
+            q: hit_q,
+            free,
+            hit,
+        }
     }
 
     /// Measures, at the current pose (sample `sample`, joint value `q`), how far
@@ -1650,44 +1894,13 @@ impl JointContext<'_> {
         let target = c.target.min(bounds.cap).max(bounds.floor);
         let travel = match p.kind {
             ProbeKind::Surfaces { a, b, .. } => {
-                let motion = [motions.get(&a.0), motions.get(&b.0)];
-                // Plain pairs far apart: their boxes' gap at the fastest speed is
-                // already a certificate, and costs no traversal.
-                let boxes = if a.1 == Variant::Plain && b.1 == Variant::Plain {
-                    let movers = motion.iter().filter(|m| m.is_some()).count() as f64;
-                    self.world.aabb_gap(a.0, b.0) * bounds.per_unit / movers.max(1.0)
-                } else {
-                    0.0
-                };
-                if boxes >= target || self.world.apart(a.0, a.1, b.0, b.1, target, motion) {
-                    boxes.max(target)
-                } else {
-                    0.0
-                }
+                self.surfaces_clear((a, b), target, motions, bounds.per_unit)
             }
             // Depth probes watch an overlap: never certified.
             ProbeKind::Depth { .. } => 0.0,
             // No point can cross a band deeper than the reach before the bands
             // come that close.
-            ProbeKind::Sheet { sheet } => {
-                let sp = &self.world.sheet_pairs[sheet];
-                let movers = [sp.a, sp.b]
-                    .iter()
-                    .filter(|l| motions.contains_key(l))
-                    .count() as f64;
-                let gap = self.world.sheet_clearance(sheet, self.sheet_reach());
-                let travel = gap * bounds.per_unit / movers.max(1.0);
-                let travel = if travel >= bounds.floor {
-                    travel
-                } else {
-                    self.sheet_onward(sheet, target, motions, bounds)
-                };
-                if travel >= bounds.floor {
-                    travel.min(bounds.cap.max(bounds.floor))
-                } else {
-                    0.0
-                }
-            }
+            ProbeKind::Sheet { sheet } => self.sheet_travel(sheet, target, motions, bounds),
         };
         if travel > 0.0 {
             return Certificate {
@@ -1710,6 +1923,60 @@ impl JointContext<'_> {
             target: 0.25 * target,
             wait,
             due: sample + wait,
+        }
+    }
+
+    /// Joint travel (at least `target`, or 0) over which copies `a` and `b`,
+    /// posed as the world is, certainly stay apart.
+    fn surfaces_clear(
+        &mut self,
+        (a, b): ((usize, Variant), (usize, Variant)),
+        target: f64,
+        motions: &HashMap<usize, Motion>,
+        per_unit: f64,
+    ) -> f64 {
+        let motion = [motions.get(&a.0), motions.get(&b.0)];
+        // Plain pairs far apart: their boxes' gap at the fastest speed is
+        // already a certificate, and costs no traversal.
+        let boxes = if a.1 == Variant::Plain && b.1 == Variant::Plain {
+            let movers = motion.iter().filter(|m| m.is_some()).count() as f64;
+            self.world.aabb_gap(a.0, b.0) * per_unit / movers.max(1.0)
+        } else {
+            0.0
+        };
+        if boxes >= target || self.world.apart(a.0, a.1, b.0, b.1, target, motion) {
+            boxes.max(target)
+        } else {
+            0.0
+        }
+    }
+
+    /// Joint travel (at least `bounds.floor`, or 0) over which sheet pair
+    /// `sheet`, posed as the world is, cannot fire, trying to prove `target`:
+    /// its bands' gap, or, in contact, its points' motion along the faces.
+    fn sheet_travel(
+        &self,
+        sheet: usize,
+        target: f64,
+        motions: &HashMap<usize, Motion>,
+        bounds: Bounds,
+    ) -> f64 {
+        let sp = &self.world.sheet_pairs[sheet];
+        let movers = [sp.a, sp.b]
+            .iter()
+            .filter(|l| motions.contains_key(l))
+            .count() as f64;
+        let gap = self.world.sheet_clearance(sheet, self.sheet_reach());
+        let travel = gap * bounds.per_unit / movers.max(1.0);
+        let travel = if travel >= bounds.floor {
+            travel
+        } else {
+            self.sheet_onward(sheet, target, motions, bounds)
+        };
+        if travel >= bounds.floor {
+            travel.min(bounds.cap.max(bounds.floor))
+        } else {
+            0.0
         }
     }
 
@@ -1794,7 +2061,6 @@ impl JointContext<'_> {
         let mut q = self.reference.to_vec();
         q[ji] = q_hit;
         self.world.pose_links(&q);
-        let moving: HashSet<usize> = self.kin.moving_links(ji).into_iter().collect();
         let (a, b) = hit.test.links();
         let point = match hit.test {
             PairTest::Plain(..) => self
@@ -1837,15 +2103,21 @@ impl JointContext<'_> {
                 }),
         }
         .unwrap_or_else(|| self.world.overlap_midpoint(a, b));
-        let (m, o) = if moving.contains(&a) { (a, b) } else { (b, a) };
         Contact {
             q: q_hit,
-            links: [
-                self.kin.link_names[m].clone(),
-                self.kin.link_names[o].clone(),
-            ],
+            links: self.moving_first(ji, a, b),
             point,
         }
+    }
+
+    /// The names of `a` and `b`, the one joint `ji` moves first.
+    fn moving_first(&self, ji: usize, a: usize, b: usize) -> [String; 2] {
+        let moving = self.kin.moving_links(ji);
+        let (m, o) = if moving.contains(&a) { (a, b) } else { (b, a) };
+        [
+            self.kin.link_names[m].clone(),
+            self.kin.link_names[o].clone(),
+        ]
     }
 }
 

@@ -88,7 +88,7 @@ pub static NOT_SWEPT: Rule = Rule {
     code: "C007",
     name: "not-swept",
     severity: Severity::Info,
-    summary: "A movable joint was not swept (no usable limits or axis, a mimic follower, a multi-DOF type, or nothing to collide with).",
+    summary: "A movable joint was not swept (no usable limits or axis, a mimic follower, a multi-DOF type, or nothing to collide with), or one direction ran out of samples before its end.",
     why: "Its collisions are not checked, so a clean report says nothing about it. Mimic followers are covered by their leader's sweep.",
     example: "<joint name=\"finger_r\" type=\"revolute\"><mimic joint=\"finger_l\"/>...</joint>",
     fix: "See the reason in the message; usually another diagnostic (J001, J006) names the cause.",
@@ -207,7 +207,7 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
         let joint_span = spans.map(|s| s.0);
         let limit_span = spans.and_then(|s| s.1).or(joint_span);
         let subject = Subject::Joint(s.joint.clone());
-        if s.status.upper == Status::NotSwept {
+        if s.status.upper == Status::NotSwept && s.status.lower == Status::NotSwept {
             push(
                 &NOT_SWEPT,
                 subject,
@@ -297,6 +297,18 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                         s.joint, c.links[0], c.links[1], c.q, s.reference
                     ),
                     Some("check the axis sign and the sign of the limits".to_string()),
+                ),
+                (Status::NotSwept, _) => push(
+                    &NOT_SWEPT,
+                    subject.clone(),
+                    joint_span,
+                    format!(
+                        "joint `{}`: {dir}: the sweep gave up after {} samples at q = {:.6}, short of its {declared_text}: nothing past it is checked",
+                        s.joint,
+                        s.samples,
+                        s.free.map_or(s.reference, |f| if dir == "upper" { f[1] } else { f[0] })
+                    ),
+                    Some("a tolerance this tight needs more samples than the limit allows; loosen `--tolerance` or `--step`".to_string()),
                 ),
                 (Status::FreePastLimit, _) => push(
                     &FREE_PAST_LIMIT,

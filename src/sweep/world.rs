@@ -55,6 +55,16 @@ pub enum Variant {
     OtherPartFor(usize),
 }
 
+/// A sampled vertex of [`World::each_vertex_depth`]: of link `inner`, watched
+/// inside link `outer`; `local` in `inner`'s frame, `world` where it is now.
+#[derive(Clone, Copy, Debug)]
+pub struct VertexAt {
+    pub inner: usize,
+    pub outer: usize,
+    pub local: Vec3,
+    pub world: Vec3,
+}
+
 pub struct World {
     /// World units per asset unit.
     pub scale: f64,
@@ -535,7 +545,21 @@ impl World {
     /// closed mesh at the last poses (0 outside): up to `samples` vertices of each,
     /// `a`'s first. `None` when neither mesh is closed (no inside to measure).
     pub fn vertex_depths(&mut self, a: usize, b: usize, samples: usize) -> Option<Vec<f32>> {
-        let depths_in = |w: &World, outer: usize, inner: usize| -> Option<Vec<f32>> {
+        let mut out = Vec::new();
+        self.each_vertex_depth(a, b, samples, |d, _| out.push(d))
+            .then_some(out)
+    }
+
+    /// [`World::vertex_depths`] as one call of `f(depth, vertex)` per sampled
+    /// vertex, in the same order; false when neither mesh is closed.
+    pub fn each_vertex_depth(
+        &mut self,
+        a: usize,
+        b: usize,
+        samples: usize,
+        mut f: impl FnMut(f32, VertexAt),
+    ) -> bool {
+        let mut depths_in = |w: &World, outer: usize, inner: usize| -> Option<()> {
             let (so, si) = (w.shapes[outer].as_ref()?, w.shapes[inner].as_ref()?);
             if !so.closed {
                 return None;
@@ -543,36 +567,40 @@ impl World {
             let (po, pi) = (w.poses[outer]?, w.poses[inner]?);
             let stride = si.vertices.len().div_ceil(samples.max(1)).max(1);
             let bounds = so.shape.compute_aabb(&po);
-            Some(
-                si.vertices
-                    .iter()
-                    .step_by(stride)
-                    .map(|v| {
-                        let p = pi * *v;
-                        // Outside the box is outside the mesh: no projection needed.
-                        if !bounds.contains_local_point(p) {
-                            return 0.0;
-                        }
-                        let proj = so.shape.project_point(&po, p, false);
-                        if proj.is_inside {
-                            (proj.point - p).length()
-                        } else {
-                            0.0
-                        }
-                    })
-                    .collect(),
-            )
+            for v in si.vertices.iter().step_by(stride) {
+                let p = pi * *v;
+                // Outside the box is outside the mesh: no projection needed.
+                let depth = if !bounds.contains_local_point(p) {
+                    0.0
+                } else {
+                    let proj = so.shape.project_point(&po, p, false);
+                    if proj.is_inside {
+                        (proj.point - p).length()
+                    } else {
+                        0.0
+                    }
+                };
+                f(
+                    depth,
+                    VertexAt {
+                        inner,
+                        outer,
+                        local: *v,
+                        world: p,
+                    },
+                );
+            }
+            Some(())
         };
+        let x = depths_in(self, b, a);
+        let y = depths_in(self, a, b);
         self.pair_tests += 1;
-        match (depths_in(self, b, a), depths_in(self, a, b)) {
-            (None, None) => None,
-            (x, y) => Some(
-                x.unwrap_or_default()
-                    .into_iter()
-                    .chain(y.unwrap_or_default())
-                    .collect(),
-            ),
-        }
+        x.is_some() || y.is_some()
+    }
+
+    /// The f64 pose of `link` at the last configuration (world units).
+    pub fn pose64(&self, link: usize) -> Option<DAffine3> {
+        self.poses64[link]
     }
 
     /// Two copies' triangle meshes and their f64 poses at the last configuration;
