@@ -397,6 +397,16 @@ fn html_report_is_self_contained_and_its_pictures_load_in_chromium() {
         .collect();
     assert_eq!(pages.len(), 2);
     for p in &pages {
+        // Each swept direction says whether it was proven between its samples.
+        let html = std::fs::read_to_string(p).unwrap();
+        for dir in ["upper", "lower"] {
+            let row = format!("<tr><th>proven ({dir})</th><td colspan=\"3\">");
+            let cell = html.split(&row).nth(1).unwrap_or_else(|| panic!("{row}"));
+            assert!(
+                cell.starts_with("yes") || cell.starts_with("no: "),
+                "{cell}"
+            );
+        }
         let rel = format!(
             "{}/index.html",
             p.parent().unwrap().file_name().unwrap().to_string_lossy()

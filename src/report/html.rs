@@ -250,6 +250,47 @@ fn fmt_status(s: crate::sweep::Status) -> String {
     format!("<span class=\"{class}\">{}</span>", esc(&name))
 }
 
+/// Whether a direction was proven clear between its samples, or the first
+/// stretch it left to them and why.
+fn fmt_proof(kind: &str, why: &Option<crate::sweep::proof::Uncertified>) -> String {
+    let Some(w) = why else {
+        return "yes: nothing skipped between samples".into();
+    };
+    let reason = serde_json::to_value(w.reason)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default();
+    let links = w
+        .links
+        .as_ref()
+        .map(|[a, b]| {
+            format!(
+                " <span class=\"mono\">{}</span>–<span class=\"mono\">{}</span>",
+                esc(a),
+                esc(b)
+            )
+        })
+        .unwrap_or_default();
+    let stretch = w
+        .stretch
+        .map(|[a, b]| format!(" from {} to {}", fmt_q(kind, a), fmt_q(kind, b)))
+        .unwrap_or_default();
+    let hint = match w.reason {
+        crate::sweep::proof::GapKind::Sampled => {
+            "; <code>--certify</code> proves it or finds the contact"
+        }
+        crate::sweep::proof::GapKind::UntestedRestPair => {
+            "; C008: <code>--depth</code> measures the pair"
+        }
+        _ => "",
+    };
+    format!(
+        "no: {}{links}{stretch} ({} interval(s) left to samples{hint})",
+        esc(&reason),
+        w.intervals
+    )
+}
+
 fn joint_table(out: &mut String, js: &JointSweep) {
     let k = js.kind.as_str();
     let _ = write!(
@@ -270,6 +311,15 @@ fn joint_table(out: &mut String, js: &JointSweep) {
         fmt_contact(k, &js.first_contact.lower),
         fmt_status(js.status.lower),
     );
+    if js.reason.is_none() {
+        let _ = write!(
+            out,
+            "<tr><th>proven (upper)</th><td colspan=\"3\">{}</td></tr>\
+<tr><th>proven (lower)</th><td colspan=\"3\">{}</td></tr>",
+            fmt_proof(k, &js.uncertified.upper),
+            fmt_proof(k, &js.uncertified.lower),
+        );
+    }
     if let Some(r) = &js.reason {
         let _ = write!(
             out,
