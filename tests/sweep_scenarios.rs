@@ -695,8 +695,10 @@ fn a_blade_thinner_than_the_step_passes_a_bar_unseen_by_samples_and_caught_by_th
 
 /// A direction that runs out of samples says so: `not-swept`, `free` ending
 /// where it stopped (not at the end of the search, which it never reached),
-/// C007 for that direction, and `sample-limit` as the reason it is not
-/// certified. Before, it read `free-past-limit` to the end of its range.
+/// the warning C010 for that direction, and `sample-limit` as the reason it
+/// is not certified. Before, it read `free-past-limit` to the end of its range
+/// (info C006): at 1e-6 of the diagonal the cabinet door, which hits its
+/// carcass at 1.62 rad, passed a gate as free to 2.5 rad.
 #[test]
 fn a_direction_out_of_samples_is_not_swept_from_where_it_stopped() {
     use articheck::sweep::Status;
@@ -724,16 +726,19 @@ fn a_direction_out_of_samples_is_not_swept_from_where_it_stopped() {
     let why = s.uncertified.upper.as_ref().unwrap();
     assert_eq!(why.reason, GapKind::SampleLimit);
     assert_eq!(why.stretch, Some([stopped, end]));
-    let c007: Vec<_> = report
+    let c010: Vec<_> = report
         .diagnostics
         .iter()
-        .filter(|d| d.code == "C007")
+        .filter(|d| d.code == "C010")
         .collect();
-    assert_eq!(c007.len(), 1, "{:?}", report.diagnostics);
+    assert_eq!(c010.len(), 1, "{:?}", report.diagnostics);
     assert!(
-        c007[0].message.contains("upper: the sweep gave up after"),
+        c010[0]
+            .message
+            .contains("upper: the sweep ran out of samples at q = "),
         "{}",
-        c007[0].message
+        c010[0].message
     );
+    assert_eq!(c010[0].severity, articheck::diagnostic::Severity::Warning);
     assert!(report.diagnostics.iter().all(|d| d.code != "C006"));
 }

@@ -44,7 +44,7 @@ pub struct SweepOptions {
     /// relative travel, so no sample pair can straddle the overlap.
     pub step: Option<f64>,
     /// Samples per direction before giving up on it: its status is then
-    /// `not-swept`, `free` ends where it stopped, C007 says so.
+    /// `not-swept`, `free` ends where it stopped, C010 says so.
     pub max_samples: usize,
     /// Leave out pairs of adjacent links (MoveIt's "Adjacent": joined by a joint,
     /// bridging links without geometry), whose hulls robot descriptions let

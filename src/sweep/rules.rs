@@ -88,10 +88,20 @@ pub static NOT_SWEPT: Rule = Rule {
     code: "C007",
     name: "not-swept",
     severity: Severity::Info,
-    summary: "A movable joint was not swept (no usable limits or axis, a mimic follower, a multi-DOF type, or nothing to collide with), or one direction ran out of samples before its end.",
+    summary: "A movable joint was not swept (no usable limits or axis, a mimic follower, a multi-DOF type, or nothing to collide with).",
     why: "Its collisions are not checked, so a clean report says nothing about it. Mimic followers are covered by their leader's sweep.",
     example: "<joint name=\"finger_r\" type=\"revolute\"><mimic joint=\"finger_l\"/>...</joint>",
     fix: "See the reason in the message; usually another diagnostic (J001, J006) names the cause.",
+};
+
+pub static SWEEP_GAVE_UP: Rule = Rule {
+    code: "C010",
+    name: "sweep-gave-up",
+    severity: Severity::Warning,
+    summary: "A direction of a joint's sweep ran out of samples before the end of its range, so nothing past where it stopped is checked.",
+    why: "The sweep steps no farther than the step (twice the tolerance) while parts stay near each other, so a tolerance a thousand times tighter than the default needs a thousand times the samples along a sliding rest contact, and a direction gives up at 200,000. What lies past that point is untested: reading it as free would pass a door that swings through its wall.",
+    example: "joint `door_hinge`: upper: the sweep ran out of samples at q = 0.744942, short of its upper limit 1.4: nothing past it is checked",
+    fix: "Loosen `--tolerance` (or `--step`) to what the asset needs; the default, 5e-4 of the diagonal, finds the same contacts on every bundled scenario.",
 };
 
 pub static ALL: &[&Rule] = &[
@@ -104,6 +114,7 @@ pub static ALL: &[&Rule] = &[
     &CONTACT_GRAZE,
     &FREE_PAST_LIMIT,
     &NOT_SWEPT,
+    &SWEEP_GAVE_UP,
 ];
 
 /// Fraction of a part's surface that must lie on the other link's surface to call
@@ -299,13 +310,12 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                     Some("check the axis sign and the sign of the limits".to_string()),
                 ),
                 (Status::NotSwept, _) => push(
-                    &NOT_SWEPT,
+                    &SWEEP_GAVE_UP,
                     subject.clone(),
                     joint_span,
                     format!(
-                        "joint `{}`: {dir}: the sweep gave up after {} samples at q = {:.6}, short of its {declared_text}: nothing past it is checked",
+                        "joint `{}`: {dir}: the sweep ran out of samples at q = {:.6}, short of its {declared_text}: nothing past it is checked",
                         s.joint,
-                        s.samples,
                         s.free.map_or(s.reference, |f| if dir == "upper" { f[1] } else { f[0] })
                     ),
                     Some("a tolerance this tight needs more samples than the limit allows; loosen `--tolerance` or `--step`".to_string()),
