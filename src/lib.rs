@@ -14,6 +14,7 @@ pub mod eigen;
 pub mod export;
 pub mod fsutil;
 pub mod fxhash;
+pub mod label;
 pub mod mesh;
 pub mod model;
 pub mod panic;

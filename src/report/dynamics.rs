@@ -87,10 +87,7 @@ pub fn table(d: &Dynamics) -> String {
                 (None, Some(t)) => format!("reached in {t:.3} s"),
                 (Some(by), _) => format!(
                     "SHORT: {}{}",
-                    serde_json::to_value(by)
-                        .ok()
-                        .and_then(|v| v.as_str().map(str::to_string))
-                        .unwrap_or_default(),
+                    crate::label::label(by),
                     r.pair
                         .as_ref()
                         .map(|p| format!(" {} – {}", p[0], p[1]))

@@ -236,10 +236,7 @@ fn fmt_contact(kind: &str, c: &Option<Contact>) -> String {
 }
 
 fn fmt_status(s: crate::sweep::Status) -> String {
-    let name = serde_json::to_value(s)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_default();
+    let name = crate::label::label(s);
     let class = if s == crate::sweep::Status::Ok {
         "ok"
     } else if s == crate::sweep::Status::NotSwept {
@@ -256,10 +253,7 @@ fn fmt_proof(kind: &str, why: &Option<crate::sweep::proof::Uncertified>) -> Stri
     let Some(w) = why else {
         return "yes: nothing skipped between samples".into();
     };
-    let reason = serde_json::to_value(w.reason)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_default();
+    let reason = crate::label::label(w.reason);
     let links = w
         .links
         .as_ref()

@@ -248,12 +248,7 @@ pub fn sweep_table(sweep: &crate::sweep::SweepReport, style: Style) -> String {
             paint(s.status.lower)
         );
         if let (Some(p), Some(c)) = (&s.penetration, &s.contact_class) {
-            let class = |c: crate::sweep::ContactClass| {
-                serde_json::to_value(c)
-                    .ok()
-                    .and_then(|v| v.as_str().map(str::to_string))
-                    .unwrap_or_default()
-            };
+            let class = |c: crate::sweep::ContactClass| crate::label::label(c);
             let _ = writeln!(
                 out,
                 "    {:<28} depth up to limit: upper {:.3e} ({}), lower {:.3e} ({}); graze {:.3e}",

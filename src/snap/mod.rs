@@ -22,6 +22,7 @@ pub mod symmetry;
 pub mod verify;
 pub mod write;
 
+use crate::label::label;
 use crate::model::Asset;
 use crate::model::urdf::JointType;
 use glam::{DAffine3, DVec3};
@@ -319,14 +320,6 @@ pub fn snap_asset(
     let edits = write::plan(asset, &alignments, options);
     let text = write::patch(&asset.source.text, &edits)?;
     Ok((text, edits, alignments))
-}
-
-/// The JSON name of a unit enum variant (`limited`, `hinge-boundary`).
-fn label(v: impl Serialize) -> String {
-    serde_json::to_value(v)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_default()
 }
 
 /// One line per joint for people: the class, the rule and the offsets.

@@ -126,10 +126,7 @@ pub fn describe(e: &LimitEdit) -> String {
         e.bound,
         format_value(e.old),
         format_value(e.new),
-        serde_json::to_value(e.status)
-            .ok()
-            .and_then(|v| v.as_str().map(str::to_string))
-            .unwrap_or_default()
+        crate::label::label(e.status)
     )
 }
 

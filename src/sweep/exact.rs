@@ -67,7 +67,7 @@ impl BoxFrame {
     /// have boxes that overlap a whole dense mesh; the plane prunes all of it but
     /// the band the panel actually cuts.
     #[inline]
-    pub(super) fn crosses_plane(&self, inner: &Aabb, mesh: &TriMesh, i: u32, slack: f32) -> bool {
+    fn crosses_plane(&self, inner: &Aabb, mesh: &TriMesh, i: u32, slack: f32) -> bool {
         self.near_plane(inner, mesh, i, slack, 0.0)
     }
 
