@@ -1749,8 +1749,6 @@ impl JointContext<'_> {
                     gave_up: None,
                 };
             }
-            q[ji] = next;
-            self.world.pose_links(&q);
             samples += 1;
             if next == to {
                 return Search {
@@ -1779,7 +1777,7 @@ impl JointContext<'_> {
     /// (the end of the interval that starts at `from`), all of them found
     /// clear at `b`; without `--certify`, notes what only samples saw. The
     /// earliest contact a proof finds inside, as `(proven up to, colliding
-    /// at, hit)`. The world is left posed anywhere.
+    /// at, hit)`. A proof moves the world; it is left posed at `b` again.
     #[allow(clippy::too_many_arguments)]
     fn prove_active(
         &mut self,
@@ -1793,7 +1791,10 @@ impl JointContext<'_> {
     ) -> Option<(f64, f64, Hit)> {
         let mut q = self.reference.to_vec();
         let mut missed: Option<(f64, f64, Hit)> = None;
+        // The caller need not have posed the world at `b` (the stretch before
+        // a contact ends short of any sample).
         let mut moved = true;
+        let mut proved = false;
         for &i in active {
             if st.beyond(st.proven[i], b) {
                 continue;
@@ -1822,6 +1823,7 @@ impl JointContext<'_> {
             }
             let proof = self.prove(ji, p, (st.proven[i], b), &mut q, motions, per_unit);
             moved = true;
+            proved = true;
             let wait = st.open_wait[i].0;
             match proof {
                 proof::Proof::Clear(through) => {
@@ -1843,6 +1845,10 @@ impl JointContext<'_> {
                     }
                 }
             }
+        }
+        if proved {
+            q[ji] = b;
+            self.world.pose_links(&q);
         }
         st.gaps.end_interval();
         missed
