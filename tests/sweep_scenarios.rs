@@ -4,6 +4,8 @@
 //! that ask for `--depth` (`options.depth`, the open-shell family) are checked
 //! with it, and also on their depths, classes and rest pairs.
 
+mod common;
+
 use articheck::pipeline::{CheckOptions, check_file};
 use articheck::sweep::{CLASSIFY_SLACK, SweepOptions};
 use serde_json::Value;
@@ -741,4 +743,27 @@ fn a_direction_out_of_samples_is_not_swept_from_where_it_stopped() {
     );
     assert_eq!(c010[0].severity, articheck::diagnostic::Severity::Warning);
     assert!(report.diagnostics.iter().all(|d| d.code != "C006"));
+}
+
+/// The joints are swept on rayon's threads, each on a world of its own: what a
+/// user gets, sample counts included, must not depend on how many there are.
+#[test]
+fn every_scenario_reports_the_same_on_one_thread_as_on_three() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut urdfs = articheck::scenario::generate("defaults", dir.path(), 0).unwrap();
+    urdfs.extend(articheck::scenario::generate("open_shells", dir.path(), 0).unwrap());
+    for urdf in &urdfs {
+        for depth in [false, true] {
+            let options = CheckOptions {
+                sweep: Some(SweepOptions {
+                    depth,
+                    certify: true,
+                    ..SweepOptions::default()
+                }),
+                ..Default::default()
+            };
+            let on = |threads| common::report_on_threads(threads, urdf, &options);
+            assert_eq!(on(1), on(3), "{} (depth {depth})", urdf.display());
+        }
+    }
 }

@@ -539,3 +539,37 @@ fn hyq_legs_are_free_through_their_ranges() {
         );
     }
 }
+
+/// The joints are swept on rayon's threads: on real assets too, the report
+/// (sample counts included) does not depend on how many. The storage
+/// furniture's drawers are blocked by its door, whose range the search for
+/// `blocked_by` moves and puts back; HyQ has twelve joints to share out.
+#[test]
+fn shared_assets_report_the_same_on_one_thread_as_on_three() {
+    let Some(root) = common::shared_assets() else {
+        return;
+    };
+    for (asset, depth) in [
+        ("kitchen-models/45213_storagefurniture/mobility.urdf", true),
+        (
+            "example-robot-data/hyq/example-robot-data/robots/hyq_description/robots/hyq_no_sensors.urdf",
+            false,
+        ),
+    ] {
+        let urdf = root.join(asset);
+        let options = CheckOptions {
+            sweep: Some(SweepOptions {
+                depth,
+                certify: true,
+                ..SweepOptions::default()
+            }),
+            ..Default::default()
+        };
+        let one = common::report_on_threads(1, &urdf, &options);
+        assert_eq!(
+            one,
+            common::report_on_threads(3, &urdf, &options),
+            "{asset}"
+        );
+    }
+}

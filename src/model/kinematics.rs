@@ -314,7 +314,7 @@ impl Kinematics {
 /// joint (and its followers) at a time, and posing every link for each sample made
 /// the sweep of a wide tree quadratic. The poses are [`Kinematics::link_poses`]'s
 /// bit for bit: each link is still its parent's pose times its own joint's motion.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub struct PoseCache {
     q: Vec<f64>,
     poses: Vec<Option<DAffine3>>,

@@ -15,6 +15,7 @@ pub mod depth;
 pub mod exact;
 pub mod limit_continuous;
 pub mod material;
+pub mod parallel;
 pub mod proof;
 pub mod rest;
 pub mod rules;
@@ -329,7 +330,7 @@ pub struct CopyFinding {
 pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport> {
     let t0 = Instant::now();
     let kin = asset.kinematics.as_ref()?;
-    let (mut reference, clamped) = kin.reference();
+    let (reference, clamped) = kin.reference();
     // Every joint's sweep starts from these: computed once, not per joint.
     let reference_poses = kin.link_poses(&reference);
     let diagonal = asset_diagonal(asset, &reference_poses)?;
@@ -381,14 +382,14 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
         .map(|(i, r)| (key(r.index.0, r.index.1), i))
         .collect();
     let setup_ms = t0.elapsed().as_secs_f64() * 1e3;
-    let mut sweeps = Vec::new();
-    for ji in 0..kin.joints.len() {
-        let Some(j) = &kin.joints[ji] else { continue };
-        if j.kind == JointType::Fixed {
-            continue;
-        }
+    let swept: Vec<(usize, &KinJoint)> = (kin.joints.iter().enumerate())
+        .filter_map(|(ji, j)| Some((ji, j.as_ref()?)))
+        .filter(|(_, j)| j.kind != JointType::Fixed)
+        .collect();
+    let sweeps = parallel::on_forks(&mut world, &swept, |world, &(ji, j)| {
+        let mut reference = reference.clone();
         let mut ctx = JointContext {
-            world: &mut world,
+            world,
             kin,
             reference: &mut reference,
             reference_poses: &reference_poses,
@@ -403,8 +404,8 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
             step_w,
             options,
         };
-        sweeps.push(ctx.sweep(ji, j));
-    }
+        ctx.sweep(ji, j)
+    });
     let names = |f: &dyn Fn(&world::LinkShape) -> bool| -> Vec<String> {
         world
             .shapes

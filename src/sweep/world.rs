@@ -32,6 +32,7 @@ type Triangles = Vec<[u32; 3]>;
 pub const PROBE: usize = usize::MAX;
 
 /// A link's collision geometry in world units, in the link frame.
+#[derive(Clone)]
 pub struct LinkShape {
     pub vertices: Vec<Vec3>,
     pub triangles: Vec<[u32; 3]>,
@@ -92,7 +93,8 @@ pub struct World {
     /// Distance (world units) a vertex must be inside another mesh to count as contained.
     pub contain_margin: f32,
     /// Open-shell rest pairs measured by depth ([`super::depth`]).
-    pub sheet_pairs: Vec<super::depth::SheetPair>,
+    /// Shared by the world's forks: built once, before the sweeps.
+    pub sheet_pairs: Vec<std::sync::Arc<super::depth::SheetPair>>,
 }
 
 impl World {
@@ -158,6 +160,34 @@ impl World {
             contain_margin: 0.0,
             sheet_pairs: Vec::new(),
         })
+    }
+
+    /// A world of its own for another thread, in the state this one is in:
+    /// the meshes and sheet pairs are shared, the collision state is copied.
+    pub fn fork(&self) -> World {
+        World {
+            scale: self.scale,
+            kin: self.kin.clone(),
+            shapes: self.shapes.clone(),
+            bodies: self.bodies.clone(),
+            colliders: self.colliders.clone(),
+            body_of: self.body_of.clone(),
+            owner: self.owner.clone(),
+            eroded_shapes: self.eroded_shapes.clone(),
+            part_shapes: self.part_shapes.clone(),
+            // Only scratch buffers: nothing to carry over.
+            pipeline: CollisionPipeline::new(),
+            islands: self.islands.clone(),
+            broad: self.broad.clone(),
+            narrow: self.narrow.clone(),
+            poses: self.poses.clone(),
+            poses64: self.poses64.clone(),
+            link_poses: self.link_poses.clone(),
+            pose_queries: self.pose_queries,
+            pair_tests: self.pair_tests,
+            contain_margin: self.contain_margin,
+            sheet_pairs: self.sheet_pairs.clone(),
+        }
     }
 
     /// The link's pose at the last configuration, in world units.
@@ -379,7 +409,7 @@ impl World {
         };
         let bands = [band(self, a, b)?, band(self, b, a)?];
         let pair = self.sheet_pair(a, b, bands, near, tol, spacing)?;
-        self.sheet_pairs.push(pair);
+        self.sheet_pairs.push(std::sync::Arc::new(pair));
         Some(self.sheet_pairs.len() - 1)
     }
 

@@ -81,3 +81,34 @@ pub fn without_elements(mut text: String, element_start: &str, end: &str) -> Str
     }
     text
 }
+
+/// The JSON report of `urdf` checked with `options` on a rayon pool of
+/// `threads`, without its timings: all that the thread count may change.
+#[allow(dead_code)]
+pub fn report_on_threads(
+    threads: usize,
+    urdf: &std::path::Path,
+    options: &articheck::pipeline::CheckOptions,
+) -> serde_json::Value {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let report = pool.install(|| articheck::pipeline::check_file(urdf, options));
+    let json = articheck::report::json::render(std::slice::from_ref(&report));
+    without_timings(serde_json::from_str(&json).unwrap())
+}
+
+fn without_timings(v: serde_json::Value) -> serde_json::Value {
+    use serde_json::Value;
+    match v {
+        Value::Object(m) => Value::Object(
+            m.into_iter()
+                .filter(|(k, _)| k != "time_ms" && k != "timing_ms")
+                .map(|(k, v)| (k, without_timings(v)))
+                .collect(),
+        ),
+        Value::Array(a) => Value::Array(a.into_iter().map(without_timings).collect()),
+        other => other,
+    }
+}
