@@ -330,9 +330,20 @@ struct Arc {
     u: DVec3,
     c: DVec3,
     psi: f64,
+    /// `(cos psi, sin psi)`: where every point's arc ends, without a sine per point.
+    end: (f64, f64),
 }
 
 impl Arc {
+    fn new(u: DVec3, c: DVec3, psi: f64) -> Arc {
+        Arc {
+            u,
+            c,
+            psi,
+            end: (psi.cos(), psi.sin()),
+        }
+    }
+
     /// The line about which `m` (a rotation about a fixed line: one revolute
     /// joint) turns points by `turn` about unit `axis`. `None` for a turn
     /// too small to tell from a segment, or when `m` is not that turn (the
@@ -357,7 +368,7 @@ impl Arc {
         let v = t - u * u.dot(t);
         // The point c on the axis with (I − R)c = v: ½(v + cot(φ/2) u × v).
         let c = 0.5 * (v + u.cross(v) / (0.5 * phi).tan());
-        Some(Arc { u, c, psi: turn })
+        Some(Arc::new(u, c, turn))
     }
 
     /// Where the arc from `p0` last meets the plane through `a` with unit
@@ -398,31 +409,42 @@ impl Arc {
     }
 
     /// The box of the arc from `p0`, `(min, max)`: its ends and, per
-    /// coordinate, the turning points x(t) = X + P cos t + S sin t passes.
+    /// coordinate, the extremes of x(t) = X + P cos t + S sin t, X ± |(P, S)|
+    /// at the angles t where (cos t, sin t) is ±(P, S)/|(P, S)|, when the arc
+    /// passes them. Called per point and sample: no trigonometry per point.
     fn bounds(&self, p0: DVec3) -> (DVec3, DVec3) {
         let (centre, perp, side) = self.circle(p0);
-        let at = |t: f64| centre + perp * t.cos() + side * t.sin();
-        let (lo, hi) = (self.psi.min(0.0), self.psi.max(0.0));
-        let (mut min, mut max) = (at(lo).min(at(hi)), at(lo).max(at(hi)));
+        let (start, end) = (
+            centre + perp,
+            centre + perp * self.end.0 + side * self.end.1,
+        );
+        let (mut min, mut max) = (start.min(end), start.max(end));
+        let whole = self.psi.abs() >= std::f64::consts::TAU;
+        // Seen as a turn from angle 0 the positive way by |psi|: the unit
+        // vector (c, s) is passed when its angle is at most |psi|.
+        let flip = self.psi.signum();
+        let (span_cos, span_sin) = (self.end.0, flip * self.end.1);
+        let passes = |c: f64, s: f64| {
+            let s = flip * s;
+            let before_end = c * span_sin - s * span_cos >= 0.0;
+            whole
+                || if self.psi.abs() <= std::f64::consts::PI {
+                    s >= 0.0 && before_end
+                } else {
+                    s >= 0.0 || before_end
+                }
+        };
         for k in 0..3 {
             let (pk, sk) = (perp[k], side[k]);
-            let radius = pk.hypot(sk);
-            let theta = sk.atan2(pk);
-            let first = ((lo - theta) / std::f64::consts::PI).ceil() as i64;
-            let mut t = theta + std::f64::consts::PI * first as f64;
-            // At most three turning points in one turn; past that the whole circle.
-            for _ in 0..3 {
-                if t > hi {
-                    break;
-                }
-                let x = at(t)[k];
-                min[k] = min[k].min(x);
-                max[k] = max[k].max(x);
-                t += std::f64::consts::PI;
+            let radius = (pk * pk + sk * sk).sqrt();
+            if radius == 0.0 {
+                continue;
             }
-            if hi - lo >= std::f64::consts::TAU {
-                min[k] = min[k].min(centre[k] - radius);
+            if passes(pk, sk) {
                 max[k] = max[k].max(centre[k] + radius);
+            }
+            if passes(-pk, -sk) {
+                min[k] = min[k].min(centre[k] - radius);
             }
         }
         (min, max)
@@ -1530,11 +1552,7 @@ mod tests {
         };
         for _ in 0..200 {
             let u = DVec3::new(rnd(), rnd(), rnd()).normalize();
-            let arc = Arc {
-                u,
-                c: DVec3::new(rnd(), rnd(), rnd()),
-                psi: 8.0 * rnd(),
-            };
+            let arc = Arc::new(u, DVec3::new(rnd(), rnd(), rnd()), 8.0 * rnd());
             let p0 = DVec3::new(rnd(), rnd(), rnd()) * 2.0;
             let (lo, hi) = arc.bounds(p0);
             let w = p0 - arc.c;
