@@ -767,3 +767,41 @@ fn every_scenario_reports_the_same_on_one_thread_as_on_three() {
         }
     }
 }
+
+/// Pins turning about their own axes inside their parents (the arm stand-in of
+/// `articheck gen arm`, three links): each pin's vertices go deeper into its
+/// parent as it turns, since the parent is not round about the pin, but the pin
+/// stays where it was and so does the overlap. Closed form: no contact in
+/// either direction of either continuous joint, and both rest pairs measured by
+/// vertex depth. Before the overlap was asked to grow into new space, both
+/// joints read `limit-past-contact` within 0.03 rad.
+#[test]
+fn pins_turning_in_their_parents_are_free_all_round() {
+    let dir = tempfile::tempdir().unwrap();
+    let arm = articheck::scenario::arm::Arm {
+        links: 3,
+        segments: 48,
+    };
+    let urdf = arm.write(dir.path()).unwrap();
+    let report = check_file(
+        &urdf,
+        &CheckOptions {
+            sweep: Some(SweepOptions::default()),
+            ..Default::default()
+        },
+    );
+    let sweep = report.sweep.as_ref().unwrap();
+    let measures: Vec<&str> = sweep.rest_contacts.iter().map(|r| r.measure).collect();
+    assert_eq!(measures, ["vertex-depth"; 2]);
+    assert_eq!(sweep.sweeps.len(), 2);
+    for s in &sweep.sweeps {
+        assert!(
+            s.first_contact.upper.is_none() && s.first_contact.lower.is_none(),
+            "{}: {:?}",
+            s.joint,
+            s.first_contact
+        );
+    }
+    let codes: Vec<&str> = report.diagnostics.iter().map(|d| d.code).collect();
+    assert!(!codes.iter().any(|c| c.starts_with('C')), "{codes:?}");
+}

@@ -1,5 +1,6 @@
 //! Procedural scenario assets whose truth is known in closed form (`articheck gen`).
 
+pub mod arm;
 pub mod broken;
 pub mod builder;
 pub mod cabinet;
@@ -45,6 +46,10 @@ pub static KINDS: &[Kind] = &[
     Kind {
         name: "all",
         summary: "every kind above, at the default scale",
+    },
+    Kind {
+        name: "arm",
+        summary: "a folded 7-link arm of 15k-triangle COLLADA capsules overlapping at every continuous joint (large-mesh cost; every direction free)",
     },
     Kind {
         name: "chain",
@@ -100,6 +105,7 @@ pub fn generate_sized(
             Ok(v)
         }
         "broken" => broken::write_all(&out.join("broken")).map_err(io),
+        "arm" => arm::Arm::STAND_IN.write(out).map(|p| vec![p]).map_err(io),
         "chain" | "star" => scale::write(kind, scale_links, out).map(|p| vec![p]),
         "hinged" => hinged::write_all(out, seed).map_err(io),
         "dynamics" => dynamics::write_all(out).map_err(io),

@@ -403,6 +403,7 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
             tol_w,
             step_w,
             options,
+            memos: HashMap::new(),
         };
         ctx.sweep(ji, j)
     });
@@ -669,6 +670,8 @@ struct JointContext<'a> {
     tol_w: f32,
     step_w: f64,
     options: &'a SweepOptions,
+    /// Per vertex-depth rest pair (by rest index), what its vertices measured last.
+    memos: HashMap<usize, world::DepthMemo>,
 }
 
 /// How a pair is tested during one joint's sweep.
@@ -724,15 +727,22 @@ enum ProbeKind {
         containment: bool,
     },
     /// Some sampled vertex of rest pair `rest` lies deeper than at rest by more
-    /// than the tolerance.
-    Depth { a: usize, b: usize, rest: usize },
+    /// than the tolerance, where `mover` (the one link of the two that moves,
+    /// when only one does) did not reach at rest ([`JointContext::depth_grew`]).
+    Depth {
+        a: usize,
+        b: usize,
+        rest: usize,
+        mover: Option<usize>,
+    },
     /// Some point of sheet pair `sheet` crossed the other link's band deeper
     /// than its allowance plus the tolerance.
     Sheet { sheet: usize },
 }
 
 impl PairTest {
-    fn probes(self) -> Vec<Probe> {
+    /// The queries of this test; `moves(l)`: link `l` moves in this sweep.
+    fn probes(self, moves: impl Fn(usize) -> bool) -> Vec<Probe> {
         let surfaces = |a, b, containment| ProbeKind::Surfaces { a, b, containment };
         let (plain, eroded, rest, other) = (
             Variant::Plain,
@@ -749,7 +759,16 @@ impl PairTest {
             PairTest::AwayFromRest(a, b) => vec![surfaces((a, plain), (b, other(a)), false)],
             PairTest::Depth(a, b, r) => vec![
                 surfaces((a, plain), (b, other(a)), false),
-                ProbeKind::Depth { a, b, rest: r },
+                ProbeKind::Depth {
+                    a,
+                    b,
+                    rest: r,
+                    mover: match (moves(a), moves(b)) {
+                        (true, false) => Some(a),
+                        (false, true) => Some(b),
+                        _ => None,
+                    },
+                },
             ],
             PairTest::Sheet(a, b, k) => vec![
                 surfaces((a, plain), (b, other(a)), false),
@@ -1656,7 +1675,10 @@ impl JointContext<'_> {
         per_unit: f64,
     ) -> Search {
         let dir = (to - from).signum();
-        let probes: Vec<Probe> = pairs.iter().flat_map(|p| p.probes()).collect();
+        let probes: Vec<Probe> = pairs
+            .iter()
+            .flat_map(|p| p.probes(|l| motions.contains_key(&l)))
+            .collect();
         let step = self.step_w * per_unit;
         let mut q = self.reference.to_vec();
         let mut last_free = from;
@@ -2045,13 +2067,7 @@ impl JointContext<'_> {
                         && (self.world.intersects(a.0, a.1, b.0, b.1)
                             || (containment && self.world.contains(a.0, b.0)))
                 }
-                ProbeKind::Depth { a, b, rest } => match (
-                    self.world.vertex_depths(a, b, rest::DEPTH_SAMPLES),
-                    &self.rest[rest].rest_depths,
-                ) {
-                    (Some(now), Some(then)) => now.iter().zip(then).any(|(n, t)| *n > *t + tol),
-                    _ => false,
-                },
+                ProbeKind::Depth { a, b, rest, mover } => self.depth_grew(a, b, rest, mover),
                 ProbeKind::Sheet { sheet } => self
                     .world
                     .sheet_depth(sheet, [tol as f64, reach], tol as f64)
@@ -2062,6 +2078,55 @@ impl JointContext<'_> {
             }
         }
         None
+    }
+
+    /// Whether a sampled vertex of rest pair `rest` (`a`, `b`) lies deeper than
+    /// at rest by more than the tolerance, at a place its own link did not fill
+    /// at rest, as seen from the other link: the overlap grows only into new
+    /// space. A vertex of a pin turning in its bore, or of a motor housing sunk
+    /// into its parent and turning about its own axis, goes deeper as it turns
+    /// (the parent is not round about that axis), yet stays on the pin's rest
+    /// surface: the overlap is what it was. A door's corner swinging into a
+    /// wall leaves the door's rest volume, and a wall's corner that the door
+    /// swings over, carried the other way round the hinge as the door sees it,
+    /// leaves the wall's: both count. Only when one link of the two moves
+    /// (`mover`); otherwise every deeper vertex counts.
+    fn depth_grew(&mut self, a: usize, b: usize, rest: usize, mover: Option<usize>) -> bool {
+        let Some(then) = &self.rest[rest].rest_depths else {
+            return false;
+        };
+        let tol = self.tol_w;
+        let limits: Vec<f32> = then.iter().map(|t| t + tol).collect();
+        let memo = self.memos.entry(rest).or_default();
+        let mut deeper = Vec::new();
+        self.world
+            .each_vertex_depth(a, b, rest::DEPTH_SAMPLES, Some(memo), |i, now, v| {
+                if limits.get(i).is_some_and(|l| now > *l) {
+                    deeper.push((v.world, v.inner));
+                }
+            });
+        let Some((m, rest_m, now_m)) =
+            mover.and_then(|m| Some((m, self.reference_poses[m]?, self.world.pose64(m)?)))
+        else {
+            return !deeper.is_empty();
+        };
+        let scale = self.world.scale;
+        // Seen from the mover, the other link moved: this carries its points back.
+        let back = DAffine3::from_mat3_translation(rest_m.matrix3, rest_m.translation * scale)
+            * now_m.inverse();
+        deeper.iter().any(|&(p, inner)| {
+            let (at, frame) = match inner == m {
+                true => (p, rest_m),
+                false => (
+                    back.transform_point3(p.as_dvec3()).as_vec3(),
+                    match self.reference_poses[inner] {
+                        Some(f) => f,
+                        None => return true,
+                    },
+                ),
+            };
+            self.world.outside(inner, &frame, at) > tol
+        })
     }
 
     fn describe(&mut self, ji: usize, q_hit: f64, hit: &Hit) -> Contact {

@@ -189,7 +189,7 @@ impl JointContext<'_> {
             ProbeKind::Surfaces { a, b, .. } => {
                 self.surfaces_clear((a, b), travel, motions, per_unit) > 0.0
             }
-            ProbeKind::Depth { a, b, rest } => self.depths_clear((a, b, rest), travel, motions),
+            ProbeKind::Depth { a, b, rest, .. } => self.depths_clear((a, b, rest), travel, motions),
             ProbeKind::Sheet { sheet } => {
                 let bounds = super::Bounds {
                     floor: travel,
@@ -233,7 +233,7 @@ impl JointContext<'_> {
         let mut clear = true;
         let mut i = 0;
         self.world
-            .each_vertex_depth(a, b, super::rest::DEPTH_SAMPLES, |now, v| {
+            .each_vertex_depth(a, b, super::rest::DEPTH_SAMPLES, None, |_, now, v| {
                 let margin = then.get(i).map_or(0.0, |t| *t as f64) + allowance - now as f64;
                 i += 1;
                 if !clear {

@@ -56,6 +56,38 @@ pub enum Variant {
     OtherPartFor(usize),
 }
 
+/// Where each sampled vertex of a vertex-depth pair was, in the other link's
+/// frame, the last time it lay outside that link's box, and how far outside.
+/// Until it has moved that far it is still outside, so no deeper than 0: it
+/// needs no projection. (Only the box: parry's pseudo-normal inside test can
+/// flip on real meshes, a PR2 arm vertex reading 95 units outside, then 280
+/// inside after moving 78, so the depth is not trusted to be 1-Lipschitz.)
+#[derive(Default)]
+pub struct DepthMemo {
+    outside_box: Vec<Option<(Vec3, f32)>>,
+}
+
+impl DepthMemo {
+    /// The f32 points and box distances round; this keeps the bound above them.
+    const ROUNDING: f32 = 1e-6 * WORLD_SIZE as f32;
+
+    /// Whether vertex `i`, now at `local`, is still outside the box.
+    fn still_outside(&self, i: usize, local: Vec3) -> bool {
+        self.outside_box
+            .get(i)
+            .copied()
+            .flatten()
+            .is_some_and(|(at, gap)| at.distance(local) + Self::ROUNDING < gap)
+    }
+
+    fn remember(&mut self, i: usize, local: Vec3, gap: f32) {
+        if self.outside_box.len() <= i {
+            self.outside_box.resize(i + 1, None);
+        }
+        self.outside_box[i] = (gap > 0.0).then_some((local, gap));
+    }
+}
+
 /// A sampled vertex of [`World::each_vertex_depth`]: of link `inner`, watched
 /// inside link `outer`; `local` in `inner`'s frame, `world` where it is now.
 #[derive(Clone, Copy, Debug)]
@@ -576,19 +608,23 @@ impl World {
     /// `a`'s first. `None` when neither mesh is closed (no inside to measure).
     pub fn vertex_depths(&mut self, a: usize, b: usize, samples: usize) -> Option<Vec<f32>> {
         let mut out = Vec::new();
-        self.each_vertex_depth(a, b, samples, |d, _| out.push(d))
+        self.each_vertex_depth(a, b, samples, None, |_, d, _| out.push(d))
             .then_some(out)
     }
 
-    /// [`World::vertex_depths`] as one call of `f(depth, vertex)` per sampled
-    /// vertex, in the same order; false when neither mesh is closed.
+    /// [`World::vertex_depths`] as one call of `f(index, depth, vertex)` per
+    /// sampled vertex, in the same order; false when neither mesh is closed.
+    /// With `memo`, a vertex still outside the other's box ([`DepthMemo`]) is
+    /// skipped, not measured: its depth is 0.
     pub fn each_vertex_depth(
         &mut self,
         a: usize,
         b: usize,
         samples: usize,
-        mut f: impl FnMut(f32, VertexAt),
+        mut memo: Option<&mut DepthMemo>,
+        mut f: impl FnMut(usize, f32, VertexAt),
     ) -> bool {
+        let mut index = 0;
         let mut depths_in = |w: &World, outer: usize, inner: usize| -> Option<()> {
             let (so, si) = (w.shapes[outer].as_ref()?, w.shapes[inner].as_ref()?);
             if !so.closed {
@@ -597,8 +633,17 @@ impl World {
             let (po, pi) = (w.poses[outer]?, w.poses[inner]?);
             let stride = si.vertices.len().div_ceil(samples.max(1)).max(1);
             let bounds = so.shape.compute_aabb(&po);
+            let local_bounds = so.shape.compute_local_aabb();
             for v in si.vertices.iter().step_by(stride) {
+                let i = index;
+                index += 1;
                 let p = pi * *v;
+                let local = po.inverse_transform_point(p);
+                if let Some(memo) = memo.as_deref()
+                    && memo.still_outside(i, local)
+                {
+                    continue;
+                }
                 // Outside the box is outside the mesh: no projection needed.
                 let depth = if !bounds.contains_local_point(p) {
                     0.0
@@ -610,7 +655,13 @@ impl World {
                         0.0
                     }
                 };
+                if let Some(memo) = memo.as_deref_mut() {
+                    let gap =
+                        query::PointQuery::distance_to_local_point(&local_bounds, local, true);
+                    memo.remember(i, local, gap);
+                }
                 f(
+                    i,
                     depth,
                     VertexAt {
                         inner,
@@ -626,6 +677,20 @@ impl World {
         let y = depths_in(self, a, b);
         self.pair_tests += 1;
         x.is_some() || y.is_some()
+    }
+
+    /// How far (world units) `p` lies outside `link` posed at `frame` (asset
+    /// units): 0 inside a closed mesh, else the distance to its surface.
+    pub fn outside(&self, link: usize, frame: &DAffine3, p: Vec3) -> f32 {
+        let Some(s) = self.shapes[link].as_ref() else {
+            return f32::INFINITY;
+        };
+        let proj = s.shape.project_point(&to_pose(frame, self.scale), p, false);
+        if s.closed && proj.is_inside {
+            0.0
+        } else {
+            (proj.point - p).length()
+        }
     }
 
     /// The f64 pose of `link` at the last configuration (world units).
