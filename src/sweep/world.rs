@@ -632,7 +632,6 @@ impl World {
             }
             let (po, pi) = (w.poses[outer]?, w.poses[inner]?);
             let stride = si.vertices.len().div_ceil(samples.max(1)).max(1);
-            let bounds = so.shape.compute_aabb(&po);
             let local_bounds = so.shape.compute_local_aabb();
             for v in si.vertices.iter().step_by(stride) {
                 let i = index;
@@ -644,8 +643,11 @@ impl World {
                 {
                     continue;
                 }
-                // Outside the box is outside the mesh: no projection needed.
-                let depth = if !bounds.contains_local_point(p) {
+                // Outside the mesh's own box is outside the mesh: no projection
+                // needed. (parry's pseudo-normal test was seen to put points 90
+                // units outside a PR2 elbow's box 270 units inside it: a false
+                // contact of both elbows at 0.02 rad.)
+                let depth = if !local_bounds.contains_local_point(local) {
                     0.0
                 } else {
                     let proj = so.shape.project_point(&po, p, false);
