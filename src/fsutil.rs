@@ -25,3 +25,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     }
     result
 }
+
+/// Serialises a path as text, bytes that are not UTF-8 replaced by U+FFFD:
+/// JSON carries nothing else, and a report must not fail over a file name.
+pub fn serialize_lossy<P: AsRef<Path>, S: serde::Serializer>(
+    path: &P,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    s.serialize_str(&path.as_ref().to_string_lossy())
+}

@@ -678,3 +678,42 @@ fn cli_fault_injection_hook() {
         "the default hook stays quiet: {err}"
     );
 }
+
+/// A file name that is not UTF-8 (legal on Linux, common in old archives) is
+/// checked like any other: the text report shows it, and the JSON carries it
+/// with U+FFFD in place of the bad byte. It panicked before (serde cannot
+/// write such a path).
+#[cfg(unix)]
+#[test]
+fn a_file_name_that_is_not_utf8_is_checked_and_reported() {
+    use std::os::unix::ffi::OsStrExt;
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = dir
+        .path()
+        .join(std::ffi::OsStr::from_bytes(b"caf\xe9.urdf"));
+    std::fs::write(
+        &urdf,
+        "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/>\
+         <joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>",
+    )
+    .unwrap();
+    for args in [vec![], vec!["--format", "json"]] {
+        for input in [urdf.as_path(), dir.path()] {
+            let out = bin().arg("check").arg(input).args(&args).output().unwrap();
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                matches!(out.status.code(), Some(0 | 1)) && !stderr.contains("panicked"),
+                "{args:?} {input:?}: {:?}\n{stderr}",
+                out.status
+            );
+            let stdout = String::from_utf8_lossy(&out.stdout);
+            if args.is_empty() {
+                assert!(stdout.contains("caf\u{fffd}.urdf"), "{stdout}");
+            } else {
+                let v: Value = serde_json::from_str(&stdout).unwrap();
+                let asset = v["assets"][0]["asset"].as_str().unwrap();
+                assert!(asset.ends_with("caf\u{fffd}.urdf"), "{asset}");
+            }
+        }
+    }
+}

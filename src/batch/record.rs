@@ -82,6 +82,7 @@ struct WithKeys<'a> {
 /// The fields of a report that [`View`] reads, serialised as in the whole report.
 #[derive(Serialize)]
 struct ViewFields<'a> {
+    #[serde(serialize_with = "crate::fsutil::serialize_lossy")]
     asset: &'a std::path::Path,
     robot: &'a Option<String>,
     status: crate::report::Status,

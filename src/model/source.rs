@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 /// A point in a source file, 1-based like every editor and rustc.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Location {
+    #[serde(serialize_with = "crate::fsutil::serialize_lossy")]
     pub file: PathBuf,
     pub line: usize,
     pub column: usize,

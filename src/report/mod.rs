@@ -98,6 +98,7 @@ pub struct Timing {
 
 #[derive(Clone, Debug, Serialize)]
 pub struct AssetReport {
+    #[serde(serialize_with = "crate::fsutil::serialize_lossy")]
     pub asset: PathBuf,
     pub robot: Option<String>,
     pub status: Status,
