@@ -754,16 +754,7 @@ fn every_scenario_reports_the_same_on_one_thread_as_on_three() {
     urdfs.extend(articheck::scenario::generate("open_shells", dir.path(), 0).unwrap());
     for urdf in &urdfs {
         for depth in [false, true] {
-            let options = CheckOptions {
-                sweep: Some(SweepOptions {
-                    depth,
-                    certify: true,
-                    ..SweepOptions::default()
-                }),
-                ..Default::default()
-            };
-            let on = |threads| common::report_on_threads(threads, urdf, &options);
-            assert_eq!(on(1), on(3), "{} (depth {depth})", urdf.display());
+            common::assert_same_on_one_and_three_threads(urdf, depth);
         }
     }
 }

@@ -559,20 +559,6 @@ fn shared_assets_report_the_same_on_one_thread_as_on_three() {
             false,
         ),
     ] {
-        let urdf = root.join(asset);
-        let options = CheckOptions {
-            sweep: Some(SweepOptions {
-                depth,
-                certify: true,
-                ..SweepOptions::default()
-            }),
-            ..Default::default()
-        };
-        let one = common::report_on_threads(1, &urdf, &options);
-        assert_eq!(
-            one,
-            common::report_on_threads(3, &urdf, &options),
-            "{asset}"
-        );
+        common::assert_same_on_one_and_three_threads(&root.join(asset), depth);
     }
 }

@@ -82,21 +82,29 @@ pub fn without_elements(mut text: String, element_start: &str, end: &str) -> Str
     text
 }
 
-/// The JSON report of `urdf` checked with `options` on a rayon pool of
-/// `threads`, without its timings: all that the thread count may change.
+/// Checks `urdf` (the sweep with `depth` and `--certify`) on rayon pools of one
+/// and of three threads, and asserts that the JSON reports are equal but for
+/// their timings: all that the thread count may change.
 #[allow(dead_code)]
-pub fn report_on_threads(
-    threads: usize,
-    urdf: &std::path::Path,
-    options: &articheck::pipeline::CheckOptions,
-) -> serde_json::Value {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
-    let report = pool.install(|| articheck::pipeline::check_file(urdf, options));
-    let json = articheck::report::json::render(std::slice::from_ref(&report));
-    without_timings(serde_json::from_str(&json).unwrap())
+pub fn assert_same_on_one_and_three_threads(urdf: &std::path::Path, depth: bool) {
+    let options = articheck::pipeline::CheckOptions {
+        sweep: Some(articheck::sweep::SweepOptions {
+            depth,
+            certify: true,
+            ..Default::default()
+        }),
+        ..Default::default()
+    };
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let report = pool.install(|| articheck::pipeline::check_file(urdf, &options));
+        let json = articheck::report::json::render(std::slice::from_ref(&report));
+        without_timings(serde_json::from_str(&json).unwrap())
+    };
+    assert_eq!(on(1), on(3), "{} (depth {depth})", urdf.display());
 }
 
 fn without_timings(v: serde_json::Value) -> serde_json::Value {
