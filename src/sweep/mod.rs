@@ -2111,19 +2111,18 @@ impl JointContext<'_> {
             return !deeper.is_empty();
         };
         let scale = self.world.scale;
+        let rest_m = DAffine3::from_mat3_translation(rest_m.matrix3, rest_m.translation * scale);
         // Seen from the mover, the other link moved: this carries its points back.
-        let back = DAffine3::from_mat3_translation(rest_m.matrix3, rest_m.translation * scale)
-            * now_m.inverse();
+        let back = rest_m * now_m.inverse();
         deeper.iter().any(|&(p, inner)| {
+            // The other link is where this sweep holds it (another joint's search
+            // for `blocked_by` may have moved it from the reference).
             let (at, frame) = match inner == m {
                 true => (p, rest_m),
-                false => (
-                    back.transform_point3(p.as_dvec3()).as_vec3(),
-                    match self.reference_poses[inner] {
-                        Some(f) => f,
-                        None => return true,
-                    },
-                ),
+                false => match self.world.pose64(inner) {
+                    Some(f) => (back.transform_point3(p.as_dvec3()).as_vec3(), f),
+                    None => return true,
+                },
             };
             self.world.outside(inner, &frame, at) > tol
         })

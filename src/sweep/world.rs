@@ -681,13 +681,13 @@ impl World {
         x.is_some() || y.is_some()
     }
 
-    /// How far (world units) `p` lies outside `link` posed at `frame` (asset
-    /// units): 0 inside a closed mesh, else the distance to its surface.
+    /// How far `p` lies outside `link` posed at `frame` (both in world units):
+    /// 0 inside a closed mesh, else the distance to its surface.
     pub fn outside(&self, link: usize, frame: &DAffine3, p: Vec3) -> f32 {
         let Some(s) = self.shapes[link].as_ref() else {
             return f32::INFINITY;
         };
-        let proj = s.shape.project_point(&to_pose(frame, self.scale), p, false);
+        let proj = s.shape.project_point(&to_pose(frame, 1.0), p, false);
         if s.closed && proj.is_inside {
             0.0
         } else {
