@@ -52,17 +52,22 @@ struct Reader<'a, 'input> {
     budget: Budget<'a>,
     /// Nodes placed so far, against [`super::MAX_PLACEMENTS`].
     placements: usize,
-    ids: HashMap<&'a str, Node<'a, 'input>>,
+    /// Elements by id. Ids should be unique, but exporters reuse one for a
+    /// node and its geometry: each url is resolved to an element of the kind
+    /// its reference expects.
+    ids: HashMap<&'a str, Vec<Node<'a, 'input>>>,
     geometries: HashMap<&'a str, TriMesh>,
     notes: Vec<String>,
 }
 
 impl<'a, 'input> Reader<'a, 'input> {
     fn new(doc: &'a Document<'input>, path: &'a Path, budget: Budget<'a>) -> Self {
-        let ids = doc
-            .descendants()
-            .filter_map(|n| Some((n.attribute("id")?, n)))
-            .collect();
+        let mut ids: HashMap<&str, Vec<Node>> = HashMap::new();
+        for n in doc.descendants() {
+            if let Some(id) = n.attribute("id") {
+                ids.entry(id).or_default().push(n);
+            }
+        }
         Reader {
             doc,
             path,
@@ -111,7 +116,7 @@ impl<'a, 'input> Reader<'a, 'input> {
     fn visual_scene(&self, root: Node<'a, 'input>) -> Option<Node<'a, 'input>> {
         let chosen = children(root, "scene")
             .flat_map(|s| children(s, "instance_visual_scene"))
-            .find_map(|i| self.lookup(i.attribute("url")?));
+            .find_map(|i| self.lookup(i.attribute("url")?, &["visual_scene"]));
         chosen.or_else(|| root.descendants().find(|n| is(n, "visual_scene")))
     }
 
@@ -176,11 +181,11 @@ impl<'a, 'input> Reader<'a, 'input> {
             match child.tag_name().name() {
                 "node" => self.place_node(child, world, depth + 1, out)?,
                 "instance_node" => {
-                    let target = self.resolve(child, "instance_node")?;
+                    let target = self.resolve(child, "instance_node", "node")?;
                     self.place_node(target, world, depth + 1, out)?;
                 }
                 "instance_geometry" => {
-                    let g = self.resolve(child, "instance_geometry")?;
+                    let g = self.resolve(child, "instance_geometry", "geometry")?;
                     let mesh = self.geometry(g)?;
                     self.append_transformed(out, &mesh, &world)?;
                 }
@@ -198,12 +203,15 @@ impl<'a, 'input> Reader<'a, 'input> {
         world: &Affine3A,
         out: &mut TriMesh,
     ) -> Result<(), MeshError> {
-        let controller = self.resolve(instance, "instance_controller")?;
+        let controller = self.resolve(instance, "instance_controller", "controller")?;
         let Some(skin) = children(controller, "skin").next() else {
             self.notes.push("controller without <skin> skipped".into());
             return Ok(());
         };
-        let geometry = match skin.attribute("source").and_then(|u| self.lookup(u)) {
+        let geometry = match skin
+            .attribute("source")
+            .and_then(|u| self.lookup(u, &["geometry"]))
+        {
             Some(g) => g,
             None => return Err(self.error(skin, "skin source geometry not found")),
         };
@@ -439,9 +447,11 @@ impl<'a, 'input> Reader<'a, 'input> {
 
     /// Positions behind a primitive's VERTEX input: `<vertices>` → POSITION `<source>` → accessor.
     fn positions(&self, prim: Node, vertices_url: &str) -> Result<Vec<Vec3>, MeshError> {
-        let vertices = self.lookup(vertices_url).ok_or_else(|| {
-            self.error(prim, &format!("VERTEX source {vertices_url:?} not found"))
-        })?;
+        let vertices = self
+            .lookup(vertices_url, &["vertices", "source"])
+            .ok_or_else(|| {
+                self.error(prim, &format!("VERTEX source {vertices_url:?} not found"))
+            })?;
         // Some exporters point VERTEX straight at a <source>.
         let source = if is(&vertices, "source") {
             vertices
@@ -449,7 +459,7 @@ impl<'a, 'input> Reader<'a, 'input> {
             let url = input(vertices, "POSITION")
                 .and_then(|i| i.attribute("source"))
                 .ok_or_else(|| self.error(vertices, "<vertices> has no POSITION input"))?;
-            self.lookup(url).ok_or_else(|| {
+            self.lookup(url, &["source"]).ok_or_else(|| {
                 self.error(vertices, &format!("POSITION source {url:?} not found"))
             })?
         };
@@ -496,14 +506,36 @@ impl<'a, 'input> Reader<'a, 'input> {
             .collect())
     }
 
-    fn lookup(&self, url: &str) -> Option<Node<'a, 'input>> {
-        self.ids.get(url.strip_prefix('#')?).copied()
+    /// The element `url` (`#id`) names, of one of `kinds`.
+    fn lookup(&self, url: &str, kinds: &[&str]) -> Option<Node<'a, 'input>> {
+        let named = self.ids.get(url.strip_prefix('#')?)?;
+        named
+            .iter()
+            .copied()
+            .find(|n| kinds.iter().any(|k| is(n, k)))
     }
 
-    fn resolve(&self, instance: Node, what: &str) -> Result<Node<'a, 'input>, MeshError> {
+    fn resolve(
+        &self,
+        instance: Node,
+        what: &str,
+        kind: &str,
+    ) -> Result<Node<'a, 'input>, MeshError> {
         let url = instance.attribute("url").unwrap_or("");
-        self.lookup(url)
-            .ok_or_else(|| self.error(instance, &format!("<{what}> target {url:?} not found")))
+        self.lookup(url, &[kind]).ok_or_else(|| {
+            let others: Vec<String> = url
+                .strip_prefix('#')
+                .and_then(|id| self.ids.get(id))
+                .into_iter()
+                .flatten()
+                .map(|n| format!("<{}>", n.tag_name().name()))
+                .collect();
+            let reason = match others.is_empty() {
+                true => "not found".to_string(),
+                false => format!("names {}, not a <{kind}>", others.join(", ")),
+            };
+            self.error(instance, &format!("<{what}> target {url:?} {reason}"))
+        })
     }
 
     /// Appends `mesh` placed by `transform`, within the budget; a mirroring
@@ -598,6 +630,24 @@ mod tests {
     fn load_str(s: &str) -> Result<LoadedMesh, MeshError> {
         let path = Path::new("t.dae");
         load(s.as_bytes(), path, Budget::unlimited(path))
+    }
+
+    #[test]
+    fn a_node_sharing_its_geometrys_id_still_places_the_geometry() {
+        // Invalid XML ids, but exporters write them: the node `g` instancing geometry `g`.
+        let scene = r##"<library_visual_scenes><visual_scene id="s"><node id="g">
+<instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+<scene><instance_visual_scene url="#s"/></scene>"##;
+        let l = load_str(&dae(&format!("{QUAD}{scene}"), "<up_axis>Z_UP</up_axis>")).unwrap();
+        assert_eq!(l.mesh.triangle_count(), 2);
+        // A url that names only an element of another kind says so.
+        let wrong = scene.replace(r##"url="#g""##, r##"url="#s""##);
+        let e = load_str(&dae(&format!("{QUAD}{wrong}"), "")).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("names <visual_scene>, not a <geometry>"),
+            "{e}"
+        );
     }
 
     #[test]
