@@ -2096,12 +2096,11 @@ impl JointContext<'_> {
             return false;
         };
         let tol = self.tol_w;
-        let limits: Vec<f32> = then.iter().map(|t| t + tol).collect();
         let memo = self.memos.entry(rest).or_default();
         let mut deeper = Vec::new();
         self.world
             .each_vertex_depth(a, b, rest::DEPTH_SAMPLES, Some(memo), |i, now, v| {
-                if limits.get(i).is_some_and(|l| now > *l) {
+                if then.get(i).is_some_and(|t| now > t + tol) {
                     deeper.push((v.world, v.inner));
                 }
             });

@@ -231,11 +231,11 @@ impl JointContext<'_> {
         // The f32 depths round; this keeps the bound on the safe side.
         let allowance = self.tol_w as f64 - DEPTH_ROUNDING * super::world::WORLD_SIZE;
         let mut clear = true;
-        let mut i = 0;
+        let mut seen = 0;
         self.world
-            .each_vertex_depth(a, b, super::rest::DEPTH_SAMPLES, None, |_, now, v| {
+            .each_vertex_depth(a, b, super::rest::DEPTH_SAMPLES, None, |i, now, v| {
                 let margin = then.get(i).map_or(0.0, |t| *t as f64) + allowance - now as f64;
-                i += 1;
+                seen = i + 1;
                 if !clear {
                     return;
                 }
@@ -246,7 +246,7 @@ impl JointContext<'_> {
                 };
                 clear = margin >= motion.point_speed(local) * travel;
             });
-        clear && i == then.len()
+        clear && seen == then.len()
     }
 }
 

@@ -647,7 +647,8 @@ impl World {
                 // needed. (parry's pseudo-normal test was seen to put points 90
                 // units outside a PR2 elbow's box 270 units inside it: a false
                 // contact of both elbows at 0.02 rad.)
-                let depth = if !local_bounds.contains_local_point(local) {
+                let inside_box = local_bounds.contains_local_point(local);
+                let depth = if !inside_box {
                     0.0
                 } else {
                     let proj = so.shape.project_point(&po, p, false);
@@ -658,8 +659,12 @@ impl World {
                     }
                 };
                 if let Some(memo) = memo.as_deref_mut() {
-                    let gap =
-                        query::PointQuery::distance_to_local_point(&local_bounds, local, true);
+                    let gap = match inside_box {
+                        true => 0.0,
+                        false => {
+                            query::PointQuery::distance_to_local_point(&local_bounds, local, true)
+                        }
+                    };
                     memo.remember(i, local, gap);
                 }
                 f(
