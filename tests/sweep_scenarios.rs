@@ -359,33 +359,31 @@ fn a_single_sheet_door_closed_into_its_sheet_frame_is_as_deep_as_the_frame_edge_
 
 /// The door resting at distance 0 on the carcass's front edges, closed inward by Θ = 0.3:
 /// the right sheet's front edge (x = W = 0.6 m), which it rests on, is W sin Θ = 0.1773 m
-/// behind the door's plane; the sweep reads 0.1646 (0.1655 at 1e-5). The pair is
-/// measured by erosion, so its first contact comes once the edge is a tolerance through,
-/// and the depth takes its sides just before that contact: the edge is then a hair more
-/// than the tolerance (0.974 mm against 0.945 mm) on the far side, counts as having
-/// always been there, and the sample row 1.3 cm behind it is the deepest. Sides from the
-/// reference pose, as for open-shell rest pairs measured by depth, would see it cross.
+/// behind the door's plane. The pair touches at rest and is measured by erosion, so its
+/// first contact comes once the edge is a tolerance through; its depth takes its sides at
+/// rest. Sides taken just before that contact, as for a pair apart at rest, put the edge
+/// a hair more than the tolerance on the far side (0.974 mm against 0.945 mm): it counted
+/// as having always been there, and the sweep read 0.1646, the sample row 1.3 cm behind.
 #[test]
-#[ignore = "src/sweep/mod.rs penetration(): a rest pair measured by erosion takes its depth sides just before its first contact, when the edges it rests on are already a tolerance through (0.1646 read, W sin Θ = 0.1773 closed form)"]
 fn a_door_resting_on_its_sheet_frame_closed_inward_is_as_deep_as_the_edge_it_rested_on() {
     assert_whole_truth("sheet_door_resting_on_sheet_frame");
 }
 
 /// The 4 cm offset hinge on sheets folded to π/2: the door lies in the plane x = −e,
 /// parallel to the wall and e = 4 cm behind it over the wall's extent, so both measures
-/// give e there. The sweep reads 0 at the limit and 0.0380 at its deepest (q = 1.522):
-/// faces are looked for 2·graze + tolerance (2.6 cm) past each point and farther only
-/// once a depth of half that is found, and at π/2 every crossing point is 4 cm past.
+/// give e there. Faces are looked for 2·graze + tolerance (2.6 cm) past each point, and
+/// farther along the profile as the depth found before grows; when the reach stayed put
+/// until a depth of half of it was found, the sweep read 0 at the limit (every crossing
+/// point 4 cm past) and 0.0380 at its deepest (q = 1.522).
 #[test]
-#[ignore = "src/sweep/mod.rs penetration(): a depth farther than the first reach (2·graze + tolerance) at every point reads 0; the reach widens only after a depth of half of it was found (0 at the limit, closed form e = 0.04)"]
 fn a_sheet_door_hinged_4_cm_behind_the_wall_is_4_cm_deep_folded_to_the_wall() {
     assert_whole_truth("sheet_hinge_offset_through");
 }
 
 /// The flat-sheet door of the refrigerator case without a handle (W sin Θ = 0.1773
-/// closed form): 0.1455 while a flat door also gave resting points no side, 0.1646 now.
+/// closed form): 0.1455 while a flat door also gave resting points no side, 0.1646 while
+/// the touching pair took its sides just before its first contact.
 #[test]
-#[ignore = "as the test above: the erosion-measured rest pair takes its depth sides at its first contact (0.1646 read, 0.1773 closed form)"]
 fn a_flat_sheet_door_resting_on_its_frame_closed_inward_is_as_deep_as_the_edge_it_rested_on() {
     let (spec, truth) = articheck::scenario::open_shells::flat_sheet_door_resting_on_sheet_frame();
     let tmp = tempfile::tempdir().unwrap();

@@ -280,8 +280,8 @@ fn under_depth_every_rest_pair_on_every_shared_asset_is_measured() {
 /// 2.3 rad. python-fcl, which ignores pairs touching at rest, only sees the
 /// handle meeting the body at 2.489 rad, and the default sweep agrees (the door
 /// and body touch at rest). Under `--depth` the door passes through: deeper than
-/// the graze depth before fcl's contact, and deepest in the body's front corner
-/// beside the hinge.
+/// the graze depth before fcl's contact, deepest in the body's front corner
+/// beside the hinge, and more than 3 cm deep all the way from 1.6 rad to π.
 #[test]
 fn the_refrigerator_door_swings_its_hinge_edge_through_the_body_corner() {
     let Some(root) = common::shared_assets() else {
@@ -307,6 +307,14 @@ fn the_refrigerator_door_swings_its_hinge_edge_through_the_body_corner() {
         "deepest at {:?} (body x {xb}, z {zb})",
         pen.point
     );
+    // Past 1.6 rad the door lies along the side wall and then inside it (3 cm at
+    // 2.3 rad by section), to its limit at π: the depth never falls back to 0 there.
+    // It did past 2.9 rad while faces were looked for only 2·graze + tolerance past
+    // each point until a depth of half that was found.
+    let inside: Vec<&[f64; 2]> = pen.profile.iter().filter(|p| p[0] > 1.6).collect();
+    assert!(inside.len() > 10, "{:?}", pen.profile);
+    assert!(inside.iter().all(|p| p[1] > 0.03), "{:?}", pen.profile);
+    assert!(pen.depth_at_limit > 0.03, "{pen:?}");
     // Opening is free of any stop the default sweep can see before the handle's.
     let default = sweep(&path);
     let fc = joint(&default, "joint_0")

@@ -1243,9 +1243,10 @@ impl JointContext<'_> {
     /// end of the search: sampled at [`PROFILE_SAMPLES`] values and the limit,
     /// and the value where it first exceeds `graze` refined by bisection. The
     /// pair that made the first contact is measured with sides taken just
-    /// before it (it may have been apart at rest); rest pairs of open shells
-    /// keep their rest sides. Points are looked for up to twice the graze
-    /// depth past the faces they crossed, so deeper values read as that.
+    /// before it, unless it touched at rest (then from rest, as the open-shell
+    /// rest pairs are). Points are looked for past the faces they crossed up to
+    /// twice the graze depth, or as far as the last sample's depth plus the
+    /// travel since, whichever is more.
     fn penetration(
         &mut self,
         ji: usize,
@@ -1272,10 +1273,29 @@ impl JointContext<'_> {
         self.world.pose_links(&qs);
         let (a, b) = test.links();
         let near = (2.0 * graze_w).max(2.0 * tol) as f32;
+        // A pair touching at rest (a door on its frame) first collides once the faces
+        // it rests on are a tolerance through: sides taken then would count those as
+        // always crossed. Links overlapping at rest (a robot's hulls around a joint)
+        // keep the sides from just before: from rest, every point turning into the
+        // other hull would count, where the overlap only moves.
+        let touching = match test {
+            PairTest::Eroded(a, b) => self
+                .rest_index
+                .get(&key(a, b))
+                .is_some_and(|&i| self.rest[i].kind == "touching"),
+            _ => false,
+        };
+        let rest = self.reference.to_vec();
+        let (sides, from) = match touching {
+            true => (Some(&rest[..]), r),
+            false => (None, q_free),
+        };
         let extra = self
             .world
-            .sheet_pair_here(a, b, near, tol, 2.0 * tol)
-            .map(|sp| (sp, q_free, dir));
+            .sheet_pair_here(a, b, near, tol, 2.0 * tol, sides)
+            .map(|sp| (sp, from, dir));
+        let moving = self.kin.moving_links(ji);
+        let speed = self.surface_speed(&self.chains(ji, &moving), &moving, (end - r).abs());
         let mut out = Penetration::default();
         let past = |q: f64| (q - limit) * dir > 0.0;
         let mut samples: Vec<f64> = (0..=PROFILE_SAMPLES)
@@ -1289,10 +1309,22 @@ impl JointContext<'_> {
         // Faces are searched `reach` past each point, enough to class the contact; a
         // depth that fills half of it is measured again farther out, so that a part passing
         // through reads its true depth (up to the moving part's size), not the reach.
-        let deepest = self.moving_diagonal(&self.kin.moving_links(ji)).max(reach);
+        let deepest = self.moving_diagonal(&moving).max(reach);
         for q in samples {
-            let (mut d, mut pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), reach);
-            let mut r = reach;
+            // A part folded flat 4 cm through a wall is 4 cm past every face, beyond the
+            // first reach. A point that counted at the last sample is at most its travel
+            // since deeper; one that starts to count (its foot comes onto a face it had
+            // crossed) can be deeper still, so look as far as that travel, but no farther
+            // than twice the last depth and the first reach (the travel alone would look
+            // centimetres past every face of a long arm swept through a turn).
+            let r = prev.map_or(reach, |(p, d)| {
+                (d + speed * (q - p).abs() + tol)
+                    .min(2.0 * (d + reach))
+                    .max(reach)
+                    .min(deepest)
+            });
+            let (mut d, mut pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), r);
+            let mut r = r;
             // Half the reach already: a deeper point may lie past it.
             while d >= 0.5 * r && r < deepest {
                 r = (4.0 * r).min(deepest);

@@ -296,16 +296,18 @@ impl World {
         Some((rest, far))
     }
 
-    /// A sheet pair for `a`–`b` with sides taken at the current poses (not
-    /// stored): the depth of a contact found by the exact test, measured from
-    /// just before it.
+    /// A sheet pair (not stored) for the triangles of `a` and `b` near each other
+    /// at the current poses: the depth of a contact found by the exact test. Sides
+    /// are taken at joint values `sides`, or at the current poses (just before the
+    /// contact) without them.
     pub fn sheet_pair_here(
-        &self,
+        &mut self,
         a: usize,
         b: usize,
         near: f32,
         tol: f64,
         spacing: f64,
+        sides: Option<&[f64]>,
     ) -> Option<super::depth::SheetPair> {
         let band = |l: usize, o: usize| -> Option<TriMesh> {
             let (near_tris, _) = self.split(l, o, near)?;
@@ -315,7 +317,14 @@ impl World {
                 .flatten()
         };
         let bands = [band(a, b)?, band(b, a)?];
-        self.sheet_pair(a, b, bands, near, tol, spacing)
+        let Some(sides) = sides else {
+            return self.sheet_pair(a, b, bands, near, tol, spacing);
+        };
+        let now = self.link_poses.values().to_vec();
+        self.pose_links(sides);
+        let pair = self.sheet_pair(a, b, bands, near, tol, spacing);
+        self.pose_links(&now);
+        pair
     }
 
     /// The sheet pair watching `bands` (`[a's, b's]`, parts of the two links) with sides
