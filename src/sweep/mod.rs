@@ -1022,7 +1022,13 @@ impl JointContext<'_> {
                     if !self.options.depth {
                         continue;
                     }
-                    depths[d] = self.penetration(ji, &pairs, (r, limit, end), (q, hit.test), graze);
+                    depths[d] = self.penetration(
+                        ji,
+                        &pairs,
+                        (r, limit, end),
+                        (q, hit.test),
+                        (graze, out.tolerance_q),
+                    );
                     classes[d] = match before_limit {
                         false => ContactClass::None,
                         true if depths[d].max_depth > graze => ContactClass::PassesThrough,
@@ -1241,7 +1247,8 @@ impl JointContext<'_> {
 
     /// Depth along one direction from its first contact `(qc, test)` to the
     /// end of the search: sampled at [`PROFILE_SAMPLES`] values and the limit,
-    /// and the value where it first exceeds `graze` refined by bisection. The
+    /// and the value where it first exceeds `graze` refined by bisection (to an
+    /// eighth of `tol_q`, the tolerance travel). The
     /// pair that made the first contact is measured with sides taken just
     /// before it, unless it touched at rest (then from rest, as the open-shell
     /// rest pairs are). Points are looked for past the faces they crossed up to
@@ -1253,7 +1260,7 @@ impl JointContext<'_> {
         pairs: &[PairTest],
         (r, limit, end): (f64, f64, f64),
         (qc, test): (f64, PairTest),
-        graze: f64,
+        (graze, tol_q): (f64, f64),
     ) -> Penetration {
         let dir = (end - r).signum();
         let scale = self.world.scale;
@@ -1344,9 +1351,13 @@ impl JointContext<'_> {
                 out.links = pair.map(|(x, y, _)| self.moving_first(ji, x, y));
             }
             if out.q_beyond_graze.is_none() && d > graze_w {
-                // Refine between the last shallow sample and this one.
+                // Refine between the last shallow sample and this one, to an eighth of
+                // the tolerance travel (a limit calibrated from it keeps a margin of two).
                 let (mut lo, mut hi) = (prev.map_or(qc, |p| p.0), q);
                 for _ in 0..30 {
+                    if (hi - lo).abs() <= tol_q / 8.0 {
+                        break;
+                    }
                     let mid = 0.5 * (lo + hi);
                     if self.depth_at(ji, mid, &sheets, extra.as_ref(), reach).0 > graze_w {
                         hi = mid;
