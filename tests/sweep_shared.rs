@@ -206,10 +206,11 @@ fn an_eighth_of_the_tolerance_step_finds_the_default_first_contacts_and_certify_
             }
         }
     }
-    // 89 of 242 at e03b7f8. A vertex-depth rest pair's contact now comes only once its overlap
-    // grows into new space, later than before on the robots' joints, and its margins prove no
-    // such stretch (117 when their first contacts came at 0.02 rad).
-    assert!(certified >= 85, "{certified} directions certified");
+    // 91 of 242 since vertex depths use the winding number (89 at e03b7f8). A vertex-depth
+    // rest pair's contact comes only once its overlap grows into new space, later than
+    // before on the robots' joints, and its margins prove no such stretch (117 when their
+    // first contacts came at 0.02 rad).
+    assert!(certified >= 89, "{certified} directions certified");
 }
 
 fn depth_options() -> SweepOptions {

@@ -13,6 +13,7 @@ pub mod calibrate;
 pub mod clearance;
 pub mod depth;
 pub mod exact;
+pub mod inside;
 pub mod limit_continuous;
 pub mod material;
 pub mod parallel;
@@ -670,7 +671,8 @@ struct JointContext<'a> {
     tol_w: f32,
     step_w: f64,
     options: &'a SweepOptions,
-    /// Per vertex-depth rest pair (by rest index), what its vertices measured last.
+    /// Per vertex-depth rest pair (by rest index), how far its vertices are
+    /// from counting.
     memos: HashMap<usize, world::DepthMemo>,
 }
 
@@ -2139,7 +2141,10 @@ impl JointContext<'_> {
             return false;
         };
         let tol = self.tol_w;
-        let memo = self.memos.entry(rest).or_default();
+        let memo = self
+            .memos
+            .entry(rest)
+            .or_insert_with(|| world::DepthMemo::new(then.iter().map(|t| t + tol).collect()));
         let mut deeper = Vec::new();
         self.world
             .each_vertex_depth(a, b, rest::DEPTH_SAMPLES, Some(memo), |i, now, v| {

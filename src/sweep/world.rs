@@ -16,7 +16,7 @@ use rapier3d::geometry::{
 };
 use rapier3d::parry::bounding_volume::BoundingVolume;
 use rapier3d::parry::math::Pose;
-use rapier3d::parry::query;
+use rapier3d::parry::query::{self, PointQuery};
 use rapier3d::pipeline::CollisionPipeline;
 use rapier3d::prelude::{
     BroadPhaseBvh, IslandManager, NarrowPhase, RigidBodyBuilder, RigidBodyHandle, RigidBodySet,
@@ -57,34 +57,51 @@ pub enum Variant {
 }
 
 /// Where each sampled vertex of a vertex-depth pair was, in the other link's
-/// frame, the last time it lay outside that link's box, and how far outside.
-/// Until it has moved that far it is still outside, so no deeper than 0: it
-/// needs no projection. (Only the box: parry's pseudo-normal inside test can
-/// flip on real meshes, a PR2 arm vertex reading 95 units outside, then 280
-/// inside after moving 78, so the depth is not trusted to be 1-Lipschitz.)
-#[derive(Default)]
+/// frame, when last measured, and how far it must move from there before it can
+/// lie deeper than its limit (its rest depth and the tolerance): the limit less
+/// its depth inside the mesh; outside, the limit plus its distance to the box,
+/// or inside the box to the surface. Until it has moved that far it cannot
+/// count, and needs no measuring: the depth grows no faster than the point
+/// moves. (This needs the winding-number inside test of [`super::inside`]: with
+/// parry's pseudo-normal one, a PR2 arm vertex read 95 units outside, then 280
+/// inside after moving 78.)
 pub struct DepthMemo {
-    outside_box: Vec<Option<(Vec3, f32)>>,
+    /// By vertex index in [`World::each_vertex_depth`]'s order (world units).
+    limits: Vec<f32>,
+    headroom: Vec<Option<(Vec3, f32)>>,
 }
 
 impl DepthMemo {
-    /// The f32 points and box distances round; this keeps the bound above them.
+    /// The f32 points and distances round; this keeps the bound above them.
     const ROUNDING: f32 = 1e-6 * WORLD_SIZE as f32;
 
-    /// Whether vertex `i`, now at `local`, is still outside the box.
-    fn still_outside(&self, i: usize, local: Vec3) -> bool {
-        self.outside_box
+    pub fn new(limits: Vec<f32>) -> DepthMemo {
+        DepthMemo {
+            limits,
+            headroom: Vec::new(),
+        }
+    }
+
+    /// Whether vertex `i`, now at `local`, still cannot be deeper than its limit.
+    fn below_limit(&self, i: usize, local: Vec3) -> bool {
+        self.headroom
             .get(i)
             .copied()
             .flatten()
-            .is_some_and(|(at, gap)| at.distance(local) + Self::ROUNDING < gap)
+            .is_some_and(|(at, room)| at.distance(local) + Self::ROUNDING < room)
     }
 
-    fn remember(&mut self, i: usize, local: Vec3, gap: f32) {
-        if self.outside_box.len() <= i {
-            self.outside_box.resize(i + 1, None);
+    /// Vertex `i` measured at `local`: `depth` deep, or `gap` from getting in.
+    fn remember(&mut self, i: usize, local: Vec3, depth: f32, gap: f32) {
+        if self.headroom.len() <= i {
+            self.headroom.resize(i + 1, None);
         }
-        self.outside_box[i] = (gap > 0.0).then_some((local, gap));
+        // A vertex without a limit never counts.
+        let room = self
+            .limits
+            .get(i)
+            .map_or(f32::INFINITY, |m| m + gap - depth);
+        self.headroom[i] = (room > 0.0).then_some((local, room));
     }
 }
 
@@ -605,8 +622,12 @@ impl World {
                     if !bounds.contains_local_point(p) {
                         return false;
                     }
-                    let proj = so.shape.project_point(&po, p, false);
-                    proj.is_inside && (proj.point - p).length() > margin
+                    let Some(mesh) = so.shape.as_trimesh() else {
+                        return false;
+                    };
+                    let local = po.inverse_transform_point(p);
+                    super::inside::winds_around(mesh, local)
+                        && (mesh.project_local_point(local, false).point - local).length() > margin
                 })
         };
         inside(self, a, b) || inside(self, b, a)
@@ -623,8 +644,8 @@ impl World {
 
     /// [`World::vertex_depths`] as one call of `f(index, depth, vertex)` per
     /// sampled vertex, in the same order; false when neither mesh is closed.
-    /// With `memo`, a vertex still outside the other's box ([`DepthMemo`]) is
-    /// skipped, not measured: its depth is 0.
+    /// With `memo`, a vertex that cannot be deeper than its limit yet
+    /// ([`DepthMemo`]) is skipped: `f` is not called for it.
     pub fn each_vertex_depth(
         &mut self,
         a: usize,
@@ -648,33 +669,28 @@ impl World {
                 let p = pi * *v;
                 let local = po.inverse_transform_point(p);
                 if let Some(memo) = memo.as_deref()
-                    && memo.still_outside(i, local)
+                    && memo.below_limit(i, local)
                 {
                     continue;
                 }
                 // Outside the mesh's own box is outside the mesh: no projection
-                // needed. (parry's pseudo-normal test was seen to put points 90
-                // units outside a PR2 elbow's box 270 units inside it: a false
-                // contact of both elbows at 0.02 rad.)
-                let inside_box = local_bounds.contains_local_point(local);
-                let depth = if !inside_box {
-                    0.0
+                // needed. Inside it, the depth is the distance to the surface where
+                // the mesh winds around the point ([`super::inside`]), else 0 and
+                // that distance is how far the point is from getting in.
+                let (depth, gap) = if !local_bounds.contains_local_point(local) {
+                    let gap =
+                        query::PointQuery::distance_to_local_point(&local_bounds, local, true);
+                    (0.0, gap)
                 } else {
-                    let proj = so.shape.project_point(&po, p, false);
-                    if proj.is_inside {
-                        (proj.point - p).length()
-                    } else {
-                        0.0
+                    let mesh = so.shape.as_trimesh()?;
+                    let d = (mesh.project_local_point(local, false).point - local).length();
+                    match super::inside::winds_around(mesh, local) {
+                        true => (d, 0.0),
+                        false => (0.0, d),
                     }
                 };
                 if let Some(memo) = memo.as_deref_mut() {
-                    let gap = match inside_box {
-                        true => 0.0,
-                        false => {
-                            query::PointQuery::distance_to_local_point(&local_bounds, local, true)
-                        }
-                    };
-                    memo.remember(i, local, gap);
+                    memo.remember(i, local, depth, gap);
                 }
                 f(
                     i,
@@ -701,11 +717,17 @@ impl World {
         let Some(s) = self.shapes[link].as_ref() else {
             return f32::INFINITY;
         };
-        let proj = s.shape.project_point(&to_pose(frame, 1.0), p, false);
-        if s.closed && proj.is_inside {
-            0.0
-        } else {
-            (proj.point - p).length()
+        let pose = to_pose(frame, 1.0);
+        let local = pose.inverse_transform_point(p);
+        let Some(mesh) = s.shape.as_trimesh() else {
+            return f32::INFINITY;
+        };
+        let inside = s.closed
+            && mesh.local_aabb().contains_local_point(local)
+            && super::inside::winds_around(mesh, local);
+        match inside {
+            true => 0.0,
+            false => (mesh.project_local_point(local, false).point - local).length(),
         }
     }
 
