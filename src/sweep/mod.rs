@@ -181,7 +181,35 @@ pub struct Directions<T> {
     pub lower: T,
 }
 
+/// Index of the upper direction in a sweep's per-direction arrays (`free`).
+const UPPER: usize = 1;
+/// Index of the lower direction.
+const LOWER: usize = 0;
+
 impl JointSweep {
+    /// This sweep of the upper direction with the lower direction of `lower`, a
+    /// sweep of the same joint: samples, pair tests and time add up.
+    fn with_lower_of(mut self, lower: JointSweep) -> JointSweep {
+        if let (Some(f), Some(g)) = (&mut self.free, lower.free) {
+            f[LOWER] = g[LOWER];
+        }
+        self.first_contact.lower = lower.first_contact.lower;
+        self.status.lower = lower.status.lower;
+        if let (Some(p), Some(l)) = (&mut self.penetration, lower.penetration) {
+            p.lower = l.lower;
+        }
+        if let (Some(c), Some(l)) = (&mut self.contact_class, lower.contact_class) {
+            c.lower = l.lower;
+        }
+        self.blocked_by.lower = lower.blocked_by.lower;
+        self.certified.lower = lower.certified.lower;
+        self.uncertified.lower = lower.uncertified.lower;
+        self.samples += lower.samples;
+        self.pair_tests += lower.pair_tests;
+        self.time_ms += lower.time_ms;
+        self
+    }
+
     /// A joint not swept yet: nothing found, nothing measured.
     pub fn blank(
         joint: &str,
@@ -387,7 +415,13 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
         .filter_map(|(ji, j)| Some((ji, j.as_ref()?)))
         .filter(|(_, j)| j.kind != JointType::Fixed)
         .collect();
-    let sweeps = parallel::on_forks(&mut world, &swept, |world, &(ji, j)| {
+    // Each direction is a work item of its own: one joint's two directions can be
+    // most of an asset's sweep (the box's flap, the double pendulum's lower arm).
+    let items: Vec<(usize, &KinJoint, usize)> = swept
+        .iter()
+        .flat_map(|&(ji, j)| [(ji, j, UPPER), (ji, j, LOWER)])
+        .collect();
+    let halves = parallel::on_forks(&mut world, &items, |world, &(ji, j, d)| {
         let mut reference = reference.clone();
         let mut ctx = JointContext {
             world,
@@ -406,8 +440,14 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
             options,
             memos: HashMap::new(),
         };
-        ctx.sweep(ji, j)
+        ctx.sweep(ji, j, d)
     });
+    let mut halves = halves.into_iter();
+    let sweeps: Vec<JointSweep> = std::iter::from_fn(|| {
+        let upper = halves.next()?;
+        Some(upper.with_lower_of(halves.next()?))
+    })
+    .collect();
     let names = |f: &dyn Fn(&world::LinkShape) -> bool| -> Vec<String> {
         world
             .shapes
@@ -907,7 +947,9 @@ pub(crate) struct Bounds {
 }
 
 impl JointContext<'_> {
-    fn sweep(&mut self, ji: usize, j: &KinJoint) -> JointSweep {
+    /// Joint `ji`'s sweep in direction `only` ([`UPPER`] or [`LOWER`]); the other
+    /// direction's fields stay as [`JointSweep::blank`] and the search range's end.
+    fn sweep(&mut self, ji: usize, j: &KinJoint, only: usize) -> JointSweep {
         let t0 = Instant::now();
         let (q0, t0_tests) = (self.world.pose_queries, self.world.pair_tests);
         let moving: Vec<usize> = self.kin.moving_links(ji);
@@ -965,7 +1007,10 @@ impl JointContext<'_> {
         if self.options.depth {
             out.graze = Some(graze);
         }
-        for (d, (limit, end)) in [(1usize, (limits.1, ends.1)), (0usize, (limits.0, ends.0))] {
+        for (d, (limit, end)) in [(UPPER, (limits.1, ends.1)), (LOWER, (limits.0, ends.0))] {
+            if d != only {
+                continue;
+            }
             if (end - r).abs() <= f64::EPSILON * r.abs().max(1.0) {
                 free[d] = r;
                 continue;

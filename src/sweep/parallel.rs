@@ -1,9 +1,10 @@
-//! The joints' sweeps spread over rayon's threads. A sweep poses the world
-//! sample by sample, so each worker sweeps on a world of its own (a
-//! [`World::fork`]), taking the next joint when it is done with one: the cost of
-//! a joint varies by orders of magnitude, so a fixed split would leave a thread
-//! idle. Each sweep starts from the reference, so its result does not depend
-//! on which worker ran it or what that worker swept before.
+//! The sweeps spread over rayon's threads, one work item per direction of a
+//! joint. A sweep poses the world sample by sample, so each worker sweeps on a
+//! world of its own (a [`World::fork`]), taking the next item when it is done
+//! with one: the cost of a direction varies by orders of magnitude, so a fixed
+//! split would leave a thread idle. Each sweep starts from the reference, so its
+//! result does not depend on which worker ran it or what that worker swept
+//! before.
 
 use super::world::World;
 use std::sync::Mutex;
