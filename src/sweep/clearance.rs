@@ -83,6 +83,112 @@ impl Motion {
     }
 }
 
+/// For a pair where one mesh stands still and the other moves through one joint:
+/// a moving point's motion along a direction `n` fixed with the still mesh is at
+/// most `|n × axis|` of its speed for a turn, `|n · axis|` for a slide. A gap
+/// along `n` that this motion cannot close keeps two parts apart however fast
+/// they slide past each other: a flap's edge along its neighbour's side, a knob
+/// turning flush on its panel, a drawer along its carcass. The directions tried
+/// are the still mesh's frame axes (its boxes') and the still triangle's normal.
+struct Across {
+    /// Whether `a` is the still mesh.
+    still_a: bool,
+    rotational: bool,
+    /// The joint's unit axis, in `a`'s frame and in the still mesh's.
+    axis_in_a: DVec3,
+    axis_in_still: DVec3,
+    /// The still mesh's frame axes, in `a`'s frame.
+    still_axes_in_a: [DVec3; 3],
+}
+
+impl Across {
+    fn new(ab: &DAffine3, motion: [Option<&Motion>; 2]) -> Option<Across> {
+        let (still_a, mover) = match motion {
+            [None, Some(m)] => (true, m),
+            [Some(m), None] => (false, m),
+            _ => return None,
+        };
+        let [joint] = mover.chain.as_slice() else {
+            return None;
+        };
+        // Each Motion is in its own mesh's frame.
+        let (axis_in_a, axis_in_still) = match still_a {
+            true => (
+                ab.transform_vector3(joint.axis),
+                ab.transform_vector3(joint.axis),
+            ),
+            false => (joint.axis, ab.inverse().transform_vector3(joint.axis)),
+        };
+        let still_axes_in_a = match still_a {
+            true => [DVec3::X, DVec3::Y, DVec3::Z],
+            false => [DVec3::X, DVec3::Y, DVec3::Z].map(|e| ab.transform_vector3(e)),
+        };
+        Some(Across {
+            still_a,
+            rotational: joint.rotational,
+            axis_in_a: axis_in_a.normalize_or_zero(),
+            axis_in_still: axis_in_still.normalize_or_zero(),
+            still_axes_in_a,
+        })
+    }
+
+    /// The share of a point's speed that can move it along unit `n`, given with
+    /// the axis `axis` in the same frame.
+    fn share(&self, n: DVec3, axis: DVec3) -> f64 {
+        match self.rotational {
+            true => n.cross(axis).length(),
+            false => n.dot(axis).abs(),
+        }
+    }
+
+    /// Whether the node boxes `ba` (of `a`) and `bb` (of `b`) stay apart along an
+    /// axis of the still mesh's frame while the mover's points, of speed at most
+    /// `speed`, travel `travel`.
+    fn boxes_apart(
+        &self,
+        frames: (&BoxFrame, &BoxFrame),
+        (ba, bb): (&Aabb, &Aabb),
+        slack: f32,
+        reach: f64,
+    ) -> bool {
+        let gaps = match self.still_a {
+            true => frames.0.axis_gaps(ba, bb),
+            false => frames.1.axis_gaps(bb, ba),
+        };
+        let unit = [DVec3::X, DVec3::Y, DVec3::Z];
+        (0..3).any(|k| {
+            let g = gaps[k] - slack;
+            g > 0.0 && g as f64 > reach * self.share(unit[k], self.axis_in_still)
+        })
+    }
+
+    /// Whether triangles `ta` (of `a`) and `tb` (of `b`, both in `a`'s frame) stay
+    /// apart along the still triangle's normal or an axis of the still frame while
+    /// the mover's points travel `reach` at most.
+    fn triangles_apart(&self, ta: &[DVec3; 3], tb: &[DVec3; 3], reach: f64) -> bool {
+        let still = if self.still_a { ta } else { tb };
+        let normal = (still[1] - still[0])
+            .cross(still[2] - still[0])
+            .normalize_or_zero();
+        std::iter::once(normal)
+            .chain(self.still_axes_in_a)
+            .filter(|n| *n != DVec3::ZERO)
+            .any(|n| separation(ta, tb, n) > reach * self.share(n, self.axis_in_a))
+    }
+}
+
+/// How far apart the extents of two triangles are along unit `n` (negative when
+/// they overlap), less the rounding of the projections.
+fn separation(t1: &[DVec3; 3], t2: &[DVec3; 3], n: DVec3) -> f64 {
+    let span = |t: &[DVec3; 3]| {
+        let k = t.map(|p| p.dot(n));
+        (k[0].min(k[1]).min(k[2]), k[0].max(k[1]).max(k[2]))
+    };
+    let ((a0, a1), (b0, b1)) = (span(t1), span(t2));
+    let rounding = 1e-12 * (1.0 + a0.abs().max(a1.abs()).max(b0.abs()).max(b1.abs()));
+    (b0 - a1).max(a0 - b1) - rounding
+}
+
 /// Whether `a` posed at `pa` and `b` at `pb` certainly stay apart while the
 /// swept joint travels `travel` either way, each mesh moving as its `Motion`
 /// says (`None`: it does not move). Never true for meshes that touch.
@@ -105,6 +211,7 @@ pub fn meshes_apart(
             |m: Option<&Motion>, bx: &Aabb| m.map_or(0.0, |m| m.box_speed(bx.mins, bx.maxs));
         travel * (speed(motion[0], ba) + speed(motion[1], bb))
     };
+    let across = Across::new(&ab, motion);
     let mut leaves = LeafTriangles::new(a, b, ab);
     let near = a.bvh().leaf_pairs(b.bvh(), |na, nb| {
         let (ba, bb) = (na.aabb(), nb.aabb());
@@ -114,6 +221,9 @@ pub fn meshes_apart(
         // only the band within reach (as in `meshes_intersect`).
         let (sa, sb) = (ba.extents().length_squared(), bb.extents().length_squared());
         (gap as f64) < d
+            && across
+                .as_ref()
+                .is_none_or(|x| !x.boxes_apart((&b_in_a, &a_in_b), (&ba, &bb), slack, d))
             && na
                 .leaf_data()
                 .filter(|_| sa > 4.0 * sb)
@@ -127,7 +237,12 @@ pub fn meshes_apart(
         let ((ta, la, ha), (tb, lb, hb)) = leaves.get(ia, ib);
         let d = reach(&a.triangle(ia).local_aabb(), &b.triangle(ib).local_aabb());
         let box_gap = (la - hb).max(lb - ha).max(DVec3::ZERO).length();
-        if box_gap < d && !triangles_apart(&ta, &tb, d) {
+        if box_gap < d
+            && !triangles_apart(&ta, &tb, d)
+            && across
+                .as_ref()
+                .is_none_or(|x| !x.triangles_apart(&ta, &tb, d))
+        {
             return false;
         }
     }
@@ -363,12 +478,56 @@ mod tests {
         }
         let touching = DAffine3::from_translation(DVec3::new(1.5, 0.0, 0.0));
         assert!(!meshes_apart(&a, &pa, &b, &touching, 1e-9, moving));
-        // Turned 45° about z, edge towards a: that edge is 0.5·√2 from b's centre.
+        // Turned 45° about z, edge towards a: that edge is 0.5·√2 from b's centre,
+        // and sliding along its own x it nears a's face at 1/√2 per unit of travel.
         let turn = DAffine3::from_translation(DVec3::new(2.0, 0.0, 0.0))
             * DAffine3::from_rotation_z(std::f64::consts::FRAC_PI_4);
-        let gap = 1.0 - 0.5 * 2f64.sqrt();
+        let gap = (1.0 - 0.5 * 2f64.sqrt()) * 2f64.sqrt();
         assert!(meshes_apart(&a, &pa, &b, &turn, gap * 0.999, moving));
         assert!(!meshes_apart(&a, &pa, &b, &turn, gap * 1.001, moving));
+    }
+
+    /// A 1 × 1 flap hinged on the x axis beside a wall whose face (normal x) is
+    /// 0.01 from the flap's side: turning about x, the flap's points move in planes
+    /// x = const, so no travel closes the gap, though its far edge moves at 1 per
+    /// radian. Turned about z instead, the same gap lasts 0.01 rad; slid along y
+    /// (a drawer along its carcass) it lasts any distance, slid along x 0.01.
+    #[test]
+    fn a_flap_turning_or_sliding_along_a_wall_is_apart_however_far_it_goes() {
+        use crate::mesh::primitive::cuboid;
+        let mesh = |size: glam::Vec3| {
+            let m = cuboid(size);
+            TriMesh::new(m.vertices, m.triangles).unwrap()
+        };
+        // The flap spans x in [-0.5, 0.5], y in [0, 1], z in [-0.01, 0.01].
+        let flap = mesh(glam::Vec3::new(1.0, 1.0, 0.02));
+        let flap_at = DAffine3::from_translation(DVec3::new(0.0, 0.5, 0.0));
+        let wall = mesh(glam::Vec3::new(0.1, 3.0, 3.0));
+        let wall_at = DAffine3::from_translation(DVec3::new(0.56, 0.0, 0.0));
+        let joint = |axis: DVec3, rotational: bool| Motion {
+            chain: vec![ChainJoint {
+                // The hinge, in the flap's frame: its edge at y = 0.
+                origin: DVec3::new(0.0, -0.5, 0.0),
+                axis,
+                rotational,
+                gain: 1.0,
+            }],
+            unit: 1.0,
+            span: 4.0,
+        };
+        let apart = |m: &Motion, travel: f64| {
+            meshes_apart(&flap, &flap_at, &wall, &wall_at, travel, [Some(m), None])
+                && meshes_apart(&wall, &wall_at, &flap, &flap_at, travel, [None, Some(m)])
+        };
+        let along_x = joint(DVec3::X, true);
+        assert!(apart(&along_x, 3.0));
+        let about_z = joint(DVec3::Z, true);
+        // The corner nearest the wall is √(0.5² + 1²) from the z axis.
+        assert!(apart(&about_z, 0.0099 / 1.25f64.sqrt()));
+        assert!(!apart(&about_z, 0.0101));
+        assert!(apart(&joint(DVec3::Y, false), 3.0));
+        assert!(apart(&joint(DVec3::X, false), 0.0099));
+        assert!(!apart(&joint(DVec3::X, false), 0.0101));
     }
 
     #[test]

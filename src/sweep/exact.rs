@@ -57,9 +57,16 @@ impl BoxFrame {
     /// of the distance between anything the two boxes hold.
     #[inline]
     pub(super) fn box_gap(&self, outer: &Aabb, inner: &Aabb) -> f32 {
+        self.axis_gaps(outer, inner).length()
+    }
+
+    /// The gaps between `outer` and `inner` carried into this frame along each
+    /// axis of the frame (0 where they overlap).
+    #[inline]
+    pub(super) fn axis_gaps(&self, outer: &Aabb, inner: &Aabb) -> Vec3 {
         let (centre, half) = self.carry(inner);
         let gap = (outer.mins - (centre + half)).max((centre - half) - outer.maxs);
-        gap.max(Vec3::ZERO).length()
+        gap.max(Vec3::ZERO)
     }
 
     /// Whether `inner`, carried into this frame, reaches the plane of triangle `i`
