@@ -264,6 +264,20 @@ fn every_analytic_scenario_matches_its_truth_at_a_tolerance_of_1e_5_diagonal() {
     all_scenarios_match(None, Some(1e-5));
 }
 
+/// At 1e-6 of the diagonal the sampling step is 2e-6 of it: 10 of the 16 ran out of
+/// samples (C010) while a part resting on another, its pair a hair apart, was proven
+/// clear only as far as the gap at its fastest point's speed. A certificate for the way
+/// the sweep goes (a door opening away from the frame it rests on) covers them now. The
+/// hinge pin still gives up (C010, "not swept"): the pin's vertices, deeper than at rest
+/// by more than so small a tolerance as the faceted pin turns, are watched at every
+/// sample, and nothing certifies an overlap that stays put.
+#[test]
+fn every_analytic_scenario_but_the_hinge_pin_matches_its_truth_at_a_tolerance_of_1e_6_diagonal() {
+    kind_matches("defaults", 15, (None, Some(1e-6), false), |p| {
+        !p.starts_with("hinge_pin")
+    });
+}
+
 /// Proving the stretches between samples (`--certify`) changes no verdict of
 /// the analytic scenarios or of the open-shell family: none of their contacts
 /// hides between samples, and the proof finds none that is not there.

@@ -99,10 +99,78 @@ struct Across {
     axis_in_still: DVec3,
     /// The still mesh's frame axes, in `a`'s frame.
     still_axes_in_a: [DVec3; 3],
+    /// When the joint moves one way only: the motion, for how far a point can
+    /// move along a direction over the travel.
+    onward: Option<Onward>,
+}
+
+/// The joint's motion one way (`sign` of joint travel, up to `travel`), with
+/// its axis through `origin` in the mover's frame and in `a`'s; `unit`: how far
+/// a slide moves per unit of travel.
+struct Onward {
+    sign: f64,
+    travel: f64,
+    unit: f64,
+    origin: DVec3,
+    axis: DVec3,
+    origin_in_a: DVec3,
+    /// The still mesh's frame axes in the mover's frame.
+    still_axes_in_mover: [DVec3; 3],
+    /// cos and sin of `travel`, for turns.
+    end: (f64, f64),
+}
+
+impl Onward {
+    /// How far the points `ps` reach along unit `n` over the travel beyond the
+    /// farthest of them now: each point's farthest position along `n` is at
+    /// most where it is plus its own [`Onward::advance`], and a box's points
+    /// reach no farther than its corners do (the motion is linear in the point).
+    fn beyond(&self, rotational: bool, ps: &[DVec3], frame: (DVec3, DVec3), n: DVec3) -> f64 {
+        let (axis, origin) = frame;
+        let now = ps
+            .iter()
+            .map(|p| p.dot(n))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let then = ps
+            .iter()
+            .map(|&p| p.dot(n) + self.advance(rotational, p, axis, origin, n))
+            .fold(f64::NEG_INFINITY, f64::max);
+        (then - now).max(0.0)
+    }
+
+    /// The farthest point `p` (about `origin`, along `axis`) moves along unit
+    /// `n` over the travel (0 when it only moves away).
+    fn advance(&self, rotational: bool, p: DVec3, axis: DVec3, origin: DVec3, n: DVec3) -> f64 {
+        if !rotational {
+            return (self.sign * n.dot(axis)).max(0.0) * self.unit * self.travel;
+        }
+        // Turned by t: n·(R(t)w − w) = A(cos t − 1) + B sin t, whose peak, R − A,
+        // comes at the angle of (A, B); short of it, the most is at the end.
+        let w = p - origin;
+        let (a, b) = (
+            n.dot(w - axis * w.dot(axis)),
+            self.sign * n.dot(axis.cross(w)),
+        );
+        let (c, s) = self.end;
+        let peak_reached = if self.travel >= std::f64::consts::TAU {
+            true
+        } else if self.travel <= std::f64::consts::PI {
+            // (A, B) within the turn from angle 0 to the travel (a convex wedge).
+            b >= 0.0 && a * s - b * c >= 0.0
+        } else {
+            // Not within the wedge from the travel to a full turn.
+            !(b < 0.0 && a * s - b * c < 0.0)
+        };
+        if peak_reached {
+            a.hypot(b) - a
+        } else {
+            (a * (c - 1.0) + b * s).max(0.0)
+        }
+    }
 }
 
 impl Across {
-    fn new(ab: &DAffine3, motion: [Option<&Motion>; 2]) -> Option<Across> {
+    fn new(ab: &DAffine3, motion: [Option<&Motion>; 2], way: Option<(f64, f64)>) -> Option<Across> {
         let (still_a, mover) = match motion {
             [None, Some(m)] => (true, m),
             [Some(m), None] => (false, m),
@@ -123,12 +191,33 @@ impl Across {
             true => [DVec3::X, DVec3::Y, DVec3::Z],
             false => [DVec3::X, DVec3::Y, DVec3::Z].map(|e| ab.transform_vector3(e)),
         };
+        let axis = joint.axis.normalize_or_zero();
+        // One way only for the swept joint itself: a follower's turn can have
+        // either sign.
+        let onward = way.filter(|_| joint.gain == 1.0).map(|(sign, travel)| {
+            let (to_a, still_to_mover) = match still_a {
+                true => (*ab, ab.inverse()),
+                false => (DAffine3::IDENTITY, *ab),
+            };
+            Onward {
+                sign,
+                travel,
+                unit: mover.unit,
+                origin: joint.origin,
+                axis,
+                origin_in_a: to_a.transform_point3(joint.origin),
+                still_axes_in_mover: [DVec3::X, DVec3::Y, DVec3::Z]
+                    .map(|e| still_to_mover.transform_vector3(e).normalize_or_zero()),
+                end: (travel.cos(), travel.sin()),
+            }
+        });
         Some(Across {
             still_a,
             rotational: joint.rotational,
             axis_in_a: axis_in_a.normalize_or_zero(),
             axis_in_still: axis_in_still.normalize_or_zero(),
             still_axes_in_a,
+            onward,
         })
     }
 
@@ -151,14 +240,28 @@ impl Across {
         slack: f32,
         reach: f64,
     ) -> bool {
-        let gaps = match self.still_a {
-            true => frames.0.axis_gaps(ba, bb),
-            false => frames.1.axis_gaps(bb, ba),
+        let ((below, above), mover) = match self.still_a {
+            true => (frames.0.signed_gaps(ba, bb), bb),
+            false => (frames.1.signed_gaps(bb, ba), ba),
         };
         let unit = [DVec3::X, DVec3::Y, DVec3::Z];
         (0..3).any(|k| {
-            let g = gaps[k] - slack;
-            g > 0.0 && g as f64 > reach * self.share(unit[k], self.axis_in_still)
+            // `below`: the mover lies below the still box along axis k, and closes
+            // the gap moving up it.
+            let (g, up) = match below[k] > 0.0 {
+                true => (below[k] - slack, 1.0),
+                false => (above[k] - slack, -1.0),
+            };
+            if g <= 0.0 {
+                return false;
+            }
+            let g = g as f64;
+            // Either way first: it costs a product, the way onward a turn per corner.
+            g > reach * self.share(unit[k], self.axis_in_still)
+                || self.onward.as_ref().is_some_and(|on| {
+                    let n = up * on.still_axes_in_mover[k];
+                    g > on.beyond(self.rotational, &corners(mover), (on.axis, on.origin), n)
+                })
         })
     }
 
@@ -170,28 +273,52 @@ impl Across {
         let normal = (still[1] - still[0])
             .cross(still[2] - still[0])
             .normalize_or_zero();
+        let mover = if self.still_a { tb } else { ta };
         std::iter::once(normal)
             .chain(self.still_axes_in_a)
             .filter(|n| *n != DVec3::ZERO)
-            .any(|n| separation(ta, tb, n) > reach * self.share(n, self.axis_in_a))
+            .any(|n| {
+                let (gap, b_above) = separation_sided(ta, tb, n);
+                gap > reach * self.share(n, self.axis_in_a)
+                    || self.onward.as_ref().is_some_and(|on| {
+                        // The mover closes the gap moving towards the still triangle.
+                        let toward = if b_above != self.still_a { n } else { -n };
+                        let frame = (self.axis_in_a, on.origin_in_a);
+                        gap > on.beyond(self.rotational, mover, frame, toward)
+                    })
+            })
     }
 }
 
+/// The eight corners of `b`.
+fn corners(b: &Aabb) -> [DVec3; 8] {
+    let (lo, hi) = (b.mins.as_dvec3(), b.maxs.as_dvec3());
+    std::array::from_fn(|i| {
+        DVec3::new(
+            if i & 1 == 0 { lo.x } else { hi.x },
+            if i & 2 == 0 { lo.y } else { hi.y },
+            if i & 4 == 0 { lo.z } else { hi.z },
+        )
+    })
+}
+
 /// How far apart the extents of two triangles are along unit `n` (negative when
-/// they overlap), less the rounding of the projections.
-fn separation(t1: &[DVec3; 3], t2: &[DVec3; 3], n: DVec3) -> f64 {
+/// they overlap), less the rounding of the projections, and whether `t2` lies on
+/// the `+n` side of `t1`.
+fn separation_sided(t1: &[DVec3; 3], t2: &[DVec3; 3], n: DVec3) -> (f64, bool) {
     let span = |t: &[DVec3; 3]| {
         let k = t.map(|p| p.dot(n));
         (k[0].min(k[1]).min(k[2]), k[0].max(k[1]).max(k[2]))
     };
     let ((a0, a1), (b0, b1)) = (span(t1), span(t2));
     let rounding = 1e-12 * (1.0 + a0.abs().max(a1.abs()).max(b0.abs()).max(b1.abs()));
-    (b0 - a1).max(a0 - b1) - rounding
+    ((b0 - a1).max(a0 - b1) - rounding, b0 - a1 >= a0 - b1)
 }
 
 /// Whether `a` posed at `pa` and `b` at `pb` certainly stay apart while the
-/// swept joint travels `travel` either way, each mesh moving as its `Motion`
-/// says (`None`: it does not move). Never true for meshes that touch.
+/// swept joint travels `travel` either way, or with `onward` (the sign of the
+/// joint's motion) that way only, each mesh moving as its `Motion` says (`None`:
+/// it does not move). Never true for meshes that touch.
 pub fn meshes_apart(
     a: &TriMesh,
     pa: &DAffine3,
@@ -199,6 +326,7 @@ pub fn meshes_apart(
     pb: &DAffine3,
     travel: f64,
     motion: [Option<&Motion>; 2],
+    onward: Option<f64>,
 ) -> bool {
     let ab = pa.inverse() * *pb;
     let (b_in_a, a_in_b) = (BoxFrame::new(&ab), BoxFrame::new(&ab.inverse()));
@@ -211,7 +339,7 @@ pub fn meshes_apart(
             |m: Option<&Motion>, bx: &Aabb| m.map_or(0.0, |m| m.box_speed(bx.mins, bx.maxs));
         travel * (speed(motion[0], ba) + speed(motion[1], bb))
     };
-    let across = Across::new(&ab, motion);
+    let across = Across::new(&ab, motion, onward.map(|sign| (sign, travel)));
     let mut leaves = LeafTriangles::new(a, b, ab);
     let near = a.bvh().leaf_pairs(b.bvh(), |na, nb| {
         let (ba, bb) = (na.aabb(), nb.aabb());
@@ -468,23 +596,23 @@ mod tests {
         for gap in [0.01, 0.3, 2.0] {
             let pb = DAffine3::from_translation(DVec3::new(1.5 + gap, 0.2, -0.1));
             assert!(
-                meshes_apart(&a, &pa, &b, &pb, gap * 0.999, moving),
+                meshes_apart(&a, &pa, &b, &pb, gap * 0.999, moving, None),
                 "gap {gap}"
             );
             assert!(
-                !meshes_apart(&a, &pa, &b, &pb, gap * 1.001, moving),
+                !meshes_apart(&a, &pa, &b, &pb, gap * 1.001, moving, None),
                 "gap {gap}"
             );
         }
         let touching = DAffine3::from_translation(DVec3::new(1.5, 0.0, 0.0));
-        assert!(!meshes_apart(&a, &pa, &b, &touching, 1e-9, moving));
+        assert!(!meshes_apart(&a, &pa, &b, &touching, 1e-9, moving, None));
         // Turned 45° about z, edge towards a: that edge is 0.5·√2 from b's centre,
         // and sliding along its own x it nears a's face at 1/√2 per unit of travel.
         let turn = DAffine3::from_translation(DVec3::new(2.0, 0.0, 0.0))
             * DAffine3::from_rotation_z(std::f64::consts::FRAC_PI_4);
         let gap = (1.0 - 0.5 * 2f64.sqrt()) * 2f64.sqrt();
-        assert!(meshes_apart(&a, &pa, &b, &turn, gap * 0.999, moving));
-        assert!(!meshes_apart(&a, &pa, &b, &turn, gap * 1.001, moving));
+        assert!(meshes_apart(&a, &pa, &b, &turn, gap * 0.999, moving, None));
+        assert!(!meshes_apart(&a, &pa, &b, &turn, gap * 1.001, moving, None));
     }
 
     /// A 1 × 1 flap hinged on the x axis beside a wall whose face (normal x) is
@@ -516,8 +644,23 @@ mod tests {
             span: 4.0,
         };
         let apart = |m: &Motion, travel: f64| {
-            meshes_apart(&flap, &flap_at, &wall, &wall_at, travel, [Some(m), None])
-                && meshes_apart(&wall, &wall_at, &flap, &flap_at, travel, [None, Some(m)])
+            meshes_apart(
+                &flap,
+                &flap_at,
+                &wall,
+                &wall_at,
+                travel,
+                [Some(m), None],
+                None,
+            ) && meshes_apart(
+                &wall,
+                &wall_at,
+                &flap,
+                &flap_at,
+                travel,
+                [None, Some(m)],
+                None,
+            )
         };
         let along_x = joint(DVec3::X, true);
         assert!(apart(&along_x, 3.0));
@@ -528,6 +671,63 @@ mod tests {
         assert!(apart(&joint(DVec3::Y, false), 3.0));
         assert!(apart(&joint(DVec3::X, false), 0.0099));
         assert!(!apart(&joint(DVec3::X, false), 0.0101));
+    }
+
+    /// A flap hinged on the z axis, x in [0, 1], its face 0.01 below a stop
+    /// (y from 0.02): turning +z it meets the stop at once (its tip rises at
+    /// 1 per radian), turning −z it swings away, and round the other side it
+    /// comes back to the stop only past 3π/2. Either way at once, only
+    /// the gap at the tip's speed is proven.
+    #[test]
+    fn a_flap_turning_away_from_its_stop_is_apart_until_it_comes_round() {
+        use crate::mesh::primitive::cuboid;
+        let mesh = |size: glam::Vec3| {
+            let m = cuboid(size);
+            TriMesh::new(m.vertices, m.triangles).unwrap()
+        };
+        let flap = mesh(glam::Vec3::new(1.0, 0.02, 0.5));
+        let flap_at = DAffine3::from_translation(DVec3::new(0.5, 0.0, 0.0));
+        let stop = mesh(glam::Vec3::new(1.0, 0.08, 0.5));
+        let stop_at = DAffine3::from_translation(DVec3::new(0.5, 0.06, 0.0));
+        let hinge = Motion {
+            chain: vec![ChainJoint {
+                origin: DVec3::new(-0.5, 0.0, 0.0),
+                axis: DVec3::Z,
+                rotational: true,
+                gain: 1.0,
+            }],
+            unit: 1.0,
+            span: 7.0,
+        };
+        let apart = |travel: f64, onward: Option<f64>| {
+            meshes_apart(
+                &flap,
+                &flap_at,
+                &stop,
+                &stop_at,
+                travel,
+                [Some(&hinge), None],
+                onward,
+            ) && meshes_apart(
+                &stop,
+                &stop_at,
+                &flap,
+                &flap_at,
+                travel,
+                [None, Some(&hinge)],
+                onward,
+            )
+        };
+        // Up to π the flap stays below the stop's underside; past π, above it but
+        // beside it, which no one direction shows for its two large triangles: the
+        // sweep proves that from later poses.
+        assert!(apart(3.0, Some(-1.0)));
+        // Past −3π/2 the flap points into the quarter the stop lies in.
+        assert!(!apart(4.8, Some(-1.0)));
+        assert!(!apart(0.011, Some(1.0)));
+        assert!(apart(0.0099, Some(1.0)));
+        assert!(!apart(0.011, None));
+        assert!(apart(0.0099, None));
     }
 
     #[test]
@@ -558,7 +758,8 @@ mod tests {
             &plate,
             &at,
             0.3,
-            [Some(&own), None]
+            [Some(&own), None],
+            None
         ));
         let far = hinge(-10.0);
         assert!(!meshes_apart(
@@ -567,7 +768,8 @@ mod tests {
             &plate,
             &at,
             0.3,
-            [Some(&far), None]
+            [Some(&far), None],
+            None
         ));
         assert!(meshes_apart(
             &pin,
@@ -575,7 +777,8 @@ mod tests {
             &plate,
             &at,
             0.004,
-            [Some(&far), None]
+            [Some(&far), None],
+            None
         ));
     }
 }

@@ -64,9 +64,16 @@ impl BoxFrame {
     /// axis of the frame (0 where they overlap).
     #[inline]
     pub(super) fn axis_gaps(&self, outer: &Aabb, inner: &Aabb) -> Vec3 {
+        let (below, above) = self.signed_gaps(outer, inner);
+        below.max(above).max(Vec3::ZERO)
+    }
+
+    /// Along each axis of this frame, how far `inner` carried into it lies below
+    /// `outer` and how far above (one at most is positive).
+    #[inline]
+    pub(super) fn signed_gaps(&self, outer: &Aabb, inner: &Aabb) -> (Vec3, Vec3) {
         let (centre, half) = self.carry(inner);
-        let gap = (outer.mins - (centre + half)).max((centre - half) - outer.maxs);
-        gap.max(Vec3::ZERO)
+        (outer.mins - (centre + half), (centre - half) - outer.maxs)
     }
 
     /// Whether `inner`, carried into this frame, reaches the plane of triangle `i`

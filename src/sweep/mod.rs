@@ -944,6 +944,10 @@ pub(crate) struct Bounds {
     per_unit: f64,
     /// The sweep moves away from the reference from here.
     away: bool,
+    /// The sign of the joint's motion when a measure need only hold that way
+    /// (the search onward; none when followers turn with it, whose turns can
+    /// have either sign).
+    onward: Option<f64>,
 }
 
 impl JointContext<'_> {
@@ -1798,6 +1802,7 @@ impl JointContext<'_> {
                         cap: left,
                         per_unit,
                         away: (last_free - self.reference[ji]) * dir > 0.0,
+                        onward: self.kin.followers(ji).is_empty().then_some(dir),
                     };
                     let c = self.certify(p, &c, last_free, samples, motions, bounds);
                     if c.travel > 0.0 {
@@ -2013,7 +2018,7 @@ impl JointContext<'_> {
         let target = c.target.min(bounds.cap).max(bounds.floor);
         let travel = match p.kind {
             ProbeKind::Surfaces { a, b, .. } => {
-                self.surfaces_clear((a, b), target, motions, bounds.per_unit)
+                self.surfaces_clear((a, b), target, motions, (bounds.per_unit, bounds.onward))
             }
             // Depth probes watch an overlap: never certified.
             ProbeKind::Depth { .. } => 0.0,
@@ -2046,13 +2051,13 @@ impl JointContext<'_> {
     }
 
     /// Joint travel (at least `target`, or 0) over which copies `a` and `b`,
-    /// posed as the world is, certainly stay apart.
+    /// posed as the world is, certainly stay apart (either way, or `onward` only).
     fn surfaces_clear(
         &mut self,
         (a, b): ((usize, Variant), (usize, Variant)),
         target: f64,
         motions: &HashMap<usize, Motion>,
-        per_unit: f64,
+        (per_unit, onward): (f64, Option<f64>),
     ) -> f64 {
         let motion = [motions.get(&a.0), motions.get(&b.0)];
         // Plain pairs far apart: their boxes' gap at the fastest speed is
@@ -2063,7 +2068,7 @@ impl JointContext<'_> {
         } else {
             0.0
         };
-        if boxes >= target || self.world.apart(a.0, a.1, b.0, b.1, target, motion) {
+        if boxes >= target || self.world.apart(a, b, target, motion, onward) {
             boxes.max(target)
         } else {
             0.0

@@ -187,7 +187,7 @@ impl JointContext<'_> {
     ) -> bool {
         match p.kind {
             ProbeKind::Surfaces { a, b, .. } => {
-                self.surfaces_clear((a, b), travel, motions, per_unit) > 0.0
+                self.surfaces_clear((a, b), travel, motions, (per_unit, None)) > 0.0
             }
             ProbeKind::Depth { a, b, rest, .. } => self.depths_clear((a, b, rest), travel, motions),
             ProbeKind::Sheet { sheet } => {
@@ -196,6 +196,7 @@ impl JointContext<'_> {
                     cap: travel,
                     per_unit,
                     away,
+                    onward: None,
                 };
                 self.sheet_travel(sheet, travel, motions, bounds) >= travel
             }

@@ -767,20 +767,20 @@ impl World {
     }
 
     /// Whether two copies certainly stay apart while the swept joint travels
-    /// `travel` either way from the last poses, each moving as its `Motion` says.
-    /// A copy that does not exist is never hit.
+    /// `travel` either way from the last poses (or with `onward`, its sign, that
+    /// way only), each moving as its `Motion` says. A copy that does not exist is
+    /// never hit.
     pub fn apart(
         &mut self,
-        a: usize,
-        va: Variant,
-        b: usize,
-        vb: Variant,
+        (a, va): (usize, Variant),
+        (b, vb): (usize, Variant),
         travel: f64,
         motion: [Option<&super::clearance::Motion>; 2],
+        onward: Option<f64>,
     ) -> bool {
         self.posed_meshes((a, va), (b, vb))
             .is_none_or(|(ma, pa, mb, pb)| {
-                super::clearance::meshes_apart(ma, &pa, mb, &pb, travel, motion)
+                super::clearance::meshes_apart(ma, &pa, mb, &pb, travel, motion, onward)
             })
     }
 
