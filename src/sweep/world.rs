@@ -93,14 +93,26 @@ impl DepthMemo {
 
     /// Vertex `i` measured at `local`: `depth` deep, or `gap` from getting in.
     fn remember(&mut self, i: usize, local: Vec3, depth: f32, gap: f32) {
-        if self.headroom.len() <= i {
-            self.headroom.resize(i + 1, None);
-        }
         // A vertex without a limit never counts.
         let room = self
             .limits
             .get(i)
             .map_or(f32::INFINITY, |m| m + gap - depth);
+        self.keep(i, local, room);
+    }
+
+    /// For vertex `i` at distance `d` from the surface, inside or out: how far it
+    /// is from exceeding its limit at least (the limit less `d`), when `d` is
+    /// within the limit.
+    fn room_within(&self, i: usize, d: f32) -> Option<f32> {
+        let limit = self.limits.get(i).copied().unwrap_or(f32::INFINITY);
+        (d <= limit).then_some(limit - d)
+    }
+
+    fn keep(&mut self, i: usize, local: Vec3, room: f32) {
+        if self.headroom.len() <= i {
+            self.headroom.resize(i + 1, None);
+        }
         self.headroom[i] = (room > 0.0).then_some((local, room));
     }
 }
@@ -684,6 +696,14 @@ impl World {
                 } else {
                     let mesh = so.shape.as_trimesh()?;
                     let d = (mesh.project_local_point(local, false).point - local).length();
+                    // No deeper than `d` whichever side it is on: within its limit it
+                    // cannot count, and needs no winding number.
+                    if let Some(memo) = memo.as_deref_mut()
+                        && let Some(room) = memo.room_within(i, d)
+                    {
+                        memo.keep(i, local, room);
+                        continue;
+                    }
                     match super::inside::winds_around(mesh, local) {
                         true => (d, 0.0),
                         false => (0.0, d),
