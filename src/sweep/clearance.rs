@@ -615,6 +615,12 @@ mod tests {
         assert!(!meshes_apart(&a, &pa, &b, &turn, gap * 1.001, moving, None));
     }
 
+    /// A box of edge lengths `size` about the origin.
+    fn mesh(size: glam::Vec3) -> TriMesh {
+        let m = crate::mesh::primitive::cuboid(size);
+        TriMesh::new(m.vertices, m.triangles).unwrap()
+    }
+
     /// A 1 × 1 flap hinged on the x axis beside a wall whose face (normal x) is
     /// 0.01 from the flap's side: turning about x, the flap's points move in planes
     /// x = const, so no travel closes the gap, though its far edge moves at 1 per
@@ -622,11 +628,6 @@ mod tests {
     /// (a drawer along its carcass) it lasts any distance, slid along x 0.01.
     #[test]
     fn a_flap_turning_or_sliding_along_a_wall_is_apart_however_far_it_goes() {
-        use crate::mesh::primitive::cuboid;
-        let mesh = |size: glam::Vec3| {
-            let m = cuboid(size);
-            TriMesh::new(m.vertices, m.triangles).unwrap()
-        };
         // The flap spans x in [-0.5, 0.5], y in [0, 1], z in [-0.01, 0.01].
         let flap = mesh(glam::Vec3::new(1.0, 1.0, 0.02));
         let flap_at = DAffine3::from_translation(DVec3::new(0.0, 0.5, 0.0));
@@ -680,11 +681,6 @@ mod tests {
     /// the gap at the tip's speed is proven.
     #[test]
     fn a_flap_turning_away_from_its_stop_is_apart_until_it_comes_round() {
-        use crate::mesh::primitive::cuboid;
-        let mesh = |size: glam::Vec3| {
-            let m = cuboid(size);
-            TriMesh::new(m.vertices, m.triangles).unwrap()
-        };
         let flap = mesh(glam::Vec3::new(1.0, 0.02, 0.5));
         let flap_at = DAffine3::from_translation(DVec3::new(0.5, 0.0, 0.0));
         let stop = mesh(glam::Vec3::new(1.0, 0.08, 0.5));

@@ -77,27 +77,13 @@ mod tests {
     /// A closed box `[lo, hi]`, outward-wound unless `inward`; `offset` shifts
     /// the vertex indices (to put several boxes in one mesh).
     fn cube(lo: Vec3, hi: Vec3, offset: u32, inward: bool) -> (Vec<Vec3>, Vec<[u32; 3]>) {
-        let v = (0..8)
-            .map(|i| {
-                Vec3::new(
-                    if i & 1 == 0 { lo.x } else { hi.x },
-                    if i & 2 == 0 { lo.y } else { hi.y },
-                    if i & 4 == 0 { lo.z } else { hi.z },
-                )
-            })
-            .collect();
-        let quads = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
-        let t = quads
+        let m = crate::mesh::primitive::cuboid(hi - lo);
+        let centre = (lo + hi) * 0.5;
+        let v = m.vertices.iter().map(|p| *p + centre).collect();
+        let t = m
+            .triangles
             .iter()
-            .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
-            .map(|t: [u32; 3]| {
+            .map(|t| {
                 let t = t.map(|i| i + offset);
                 if inward { [t[0], t[2], t[1]] } else { t }
             })
