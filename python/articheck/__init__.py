@@ -278,14 +278,18 @@ def calibrate(
     step: Optional[float] = None,
     skip_adjacent: bool = False,
     packages: Optional[Mapping[str, PathLike]] = None,
+    inertia: bool = False,
+    density: float = 1000.0,
 ) -> List[LimitChange]:
     """Sweep ``path`` and write a copy to ``out`` whose limits stop at the first contacts
     (``articheck calibrate``): only the ``lower``/``upper`` values change, every other byte stays.
 
     ``margin`` is the back-off from each contact in joint units (default: twice the joint's
     tolerance travel). ``in_place=True`` overwrites ``path`` (then leave ``out`` out); the input is
-    never overwritten otherwise. Returns the changes made (empty: the file was copied unchanged).
-    Raises :class:`LoadError` when the asset cannot be swept.
+    never overwritten otherwise. ``inertia=True`` also writes a computed ``<inertial>`` for every
+    link whose own is missing or unusable, from its collision geometry at ``density`` (kg/m³), as
+    ``articheck calibrate --inertia`` does. Returns the limit changes made (empty: the limits were
+    copied unchanged). Raises :class:`LoadError` when the asset cannot be swept.
     """
     changes = _articheck.calibrate(
         os.fspath(path),
@@ -296,6 +300,8 @@ def calibrate(
         step=step,
         skip_adjacent=skip_adjacent,
         packages=_paths(packages),
+        inertia=inertia,
+        density=density,
     )
     return [LimitChange(**_fields(LimitChange, c)) for c in json.loads(changes)]
 

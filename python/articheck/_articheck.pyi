@@ -45,6 +45,8 @@ def calibrate(
     step: Optional[float] = None,
     skip_adjacent: bool = False,
     packages: Optional[Mapping[str, str]] = None,
+    inertia: bool = False,
+    density: float = 1000.0,
 ) -> str: ...
 def compare(
     pred: str,

@@ -10,11 +10,13 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 /// Sweeps `path`, writes the URDF with the corrected limits to `out` (or over `path` with
-/// `in_place`) and returns the changes as JSON (`[{joint, bound, old, new, status}]`).
+/// `in_place`) and returns the changes as JSON (`[{joint, bound, old, new, status}]`). With
+/// `inertia`, also writes computed `<inertial>` elements at `density` (`calibrate --inertia`).
 #[pyfunction]
 #[pyo3(signature = (
     path, out = None, *, margin = None, in_place = false, tolerance = None, step = None,
-    skip_adjacent = false, packages = None
+    skip_adjacent = false, packages = None, inertia = false,
+    density = articheck::sim::inertial::DEFAULT_DENSITY
 ))]
 #[allow(clippy::too_many_arguments)] // one per CLI flag, as keyword-only Python arguments
 pub fn calibrate(
@@ -27,8 +29,15 @@ pub fn calibrate(
     step: Option<f64>,
     skip_adjacent: bool,
     packages: Option<BTreeMap<String, PathBuf>>,
+    inertia: bool,
+    density: f64,
 ) -> PyResult<String> {
     must_exist(&path)?;
+    if !(density.is_finite() && density > 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "density must be a positive number (kg/m³), got {density}"
+        )));
+    }
     let out = match (out, in_place) {
         (Some(o), false) => o,
         (None, true) => path.clone(),
@@ -64,13 +73,25 @@ pub fn calibrate(
     }
     let outcome = py.detach(|| {
         let asset = Asset::from_bytes(&path, text.as_bytes(), &load);
-        let (patched, edits) = match plan::calibrate_text(&asset, &text, &sweep, margin, false) {
+        let (mut patched, edits) = match plan::calibrate_text(&asset, &text, &sweep, margin, false)
+        {
             Ok(c) => (c.text, c.edits),
             Err(e) => {
                 let (c, m) = unusable(&asset, &e.to_string());
                 return Outcome::Unusable(c, m);
             }
         };
+        if inertia {
+            // From the calibrated text, as the CLI does.
+            let calibrated = Asset::from_bytes(&path, patched.as_bytes(), &load);
+            match articheck::sim::inertial::write_computed(&calibrated, &patched, density) {
+                Ok((text, _)) => patched = text,
+                Err(e) => {
+                    let (c, m) = unusable(&calibrated, &e.to_string());
+                    return Outcome::Unusable(c, m);
+                }
+            }
+        }
         match articheck::fsutil::write_atomic(&out, patched.as_bytes()) {
             Ok(()) => Outcome::Done(edits),
             Err(e) => Outcome::Unwritable(e),

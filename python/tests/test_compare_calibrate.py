@@ -97,6 +97,24 @@ def test_calibrate_writes_what_the_cli_writes(cli, copy_scenario, tmp_path):
     assert all(s["status"]["upper"] != "limit-past-contact" for s in report.sweeps)
 
 
+def test_calibrate_with_inertia_writes_what_the_cli_writes(cli, copy_scenario, tmp_path):
+    urdf = copy_scenario("lid_past_contact")
+    # Without its inertials, so that there are some to compute.
+    bare = re.sub(r"<inertial>.*?</inertial>", "", urdf.read_text(), flags=re.S)
+    assert "<inertial>" not in bare
+    urdf.write_text(bare)
+    out_py, out_cli = tmp_path / "py.urdf", tmp_path / "cli.urdf"
+    changes = articheck.calibrate(urdf, out_py, inertia=True, density=500.0)
+    printed = run_cli(
+        cli, "calibrate", urdf, "-o", out_cli, "--inertia", "--density", "500", ok=(0,)
+    ).stdout
+    assert filecmp.cmp(out_py, out_cli, shallow=False)
+    assert changes and f"{len(changes)} limit(s) changed" in printed
+    assert out_py.read_text().count("<inertial>") == printed.count("computed <inertial>") > 0
+    with pytest.raises(ValueError, match="density"):
+        articheck.calibrate(urdf, tmp_path / "x.urdf", inertia=True, density=0.0)
+
+
 def test_calibrate_refuses_to_overwrite_unless_asked(copy_scenario):
     urdf = copy_scenario("lid_past_contact")
     before = urdf.read_bytes()
