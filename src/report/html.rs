@@ -461,7 +461,7 @@ Pictures: reference pose, states through the range, first contact in each direct
                         "<tr><td class=\"mono\">{} ↔ {}</td><td>{}</td><td>{}</td></tr>",
                         esc(&r.links[0]),
                         esc(&r.links[1]),
-                        esc(r.kind),
+                        esc(&crate::label::label(r.kind)),
                         overlap
                     );
                 }

@@ -1340,7 +1340,7 @@ impl JointContext<'_> {
             PairTest::Eroded(a, b) => self
                 .rest_index
                 .get(&key(a, b))
-                .is_some_and(|&i| self.rest[i].kind == "touching"),
+                .is_some_and(|&i| self.rest[i].kind == rest::RestKind::Touching),
             _ => false,
         };
         let rest = self.reference.to_vec();

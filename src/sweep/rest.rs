@@ -10,15 +10,27 @@
 use super::world::{PROBE, Variant, World};
 use serde::Serialize;
 
+/// How two links meet at the reference pose.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RestKind {
+    /// The overlap is within the tolerance (a door on its frame).
+    Touching,
+    /// They interpenetrate by more than the tolerance, and an erosion separates them.
+    Overlapping,
+    /// One closed part lies wholly inside the other.
+    Contained,
+    /// No erosion up to [`MAX_EROSION`] separates them.
+    Inseparable,
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct RestContact {
     pub links: [String; 2],
     /// Rest overlap depth in asset units: 0 for surfaces that only touch; `None`
     /// when no erosion up to [`MAX_EROSION`] of the part separates them.
     pub overlap: Option<f64>,
-    /// `touching` (overlap within tolerance), `overlapping`, `contained` (one
-    /// closed part wholly inside the other), or `inseparable`.
-    pub kind: &'static str,
+    pub kind: RestKind,
     /// The whole of one link lies inside the other's closed mesh.
     pub contained: bool,
     #[serde(skip)]
@@ -117,10 +129,10 @@ pub fn measure(
     };
     world.drop_probe();
     let kind = match overlap {
-        _ if contained => "contained",
-        None => "inseparable",
-        Some(d) if d * world.scale <= tolerance_world as f64 => "touching",
-        Some(_) => "overlapping",
+        _ if contained => RestKind::Contained,
+        None => RestKind::Inseparable,
+        Some(d) if d * world.scale <= tolerance_world as f64 => RestKind::Touching,
+        Some(_) => RestKind::Overlapping,
     };
     let rest_depths = if erosion.is_none() {
         world.vertex_depths(a, b, DEPTH_SAMPLES)

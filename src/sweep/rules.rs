@@ -1,5 +1,6 @@
 //! Rules reported by the sweep, and the diagnostics it produces.
 
+use super::rest::RestKind;
 use super::{Status, SweepReport};
 use crate::diagnostic::{Diagnostic, Rule, Severity};
 use crate::model::{Asset, Subject};
@@ -100,7 +101,7 @@ pub static SWEEP_GAVE_UP: Rule = Rule {
     severity: Severity::Warning,
     summary: "A direction of a joint's sweep ran out of samples before the end of its range, so nothing past where it stopped is checked.",
     why: "The sweep steps no farther than the step (twice the tolerance) while parts stay near each other, so a tolerance a thousand times tighter than the default needs a thousand times the samples along a sliding rest contact, and a direction gives up at 200,000. What lies past that point is untested: reading it as free would pass a door that swings through its wall.",
-    example: "joint `door_hinge`: upper: the sweep ran out of samples at q = 0.744942, short of its upper limit 1.4: nothing past it is checked",
+    example: "joint `door_hinge`: upper: the sweep ran out of samples at q = 0.744942 (200017 samples of the joint in all), short of its upper limit 1.4: nothing past it is checked",
     fix: "Loosen `--tolerance` (or `--step`) to what the asset needs; the default, 5e-4 of the diagonal, finds the same contacts on every bundled scenario.",
 };
 
@@ -314,9 +315,10 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                     subject.clone(),
                     joint_span,
                     format!(
-                        "joint `{}`: {dir}: the sweep ran out of samples at q = {:.6}, short of its {declared_text}: nothing past it is checked",
+                        "joint `{}`: {dir}: the sweep ran out of samples at q = {:.6} ({} samples of the joint in all), short of its {declared_text}: nothing past it is checked",
                         s.joint,
-                        s.free.map_or(s.reference, |f| if dir == "upper" { f[1] } else { f[0] })
+                        s.free.map_or(s.reference, |f| if dir == "upper" { f[1] } else { f[0] }),
+                        s.samples
                     ),
                     Some("a tolerance this tight needs more samples than the limit allows; loosen `--tolerance` or `--step`".to_string()),
                 ),
@@ -343,7 +345,7 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
     for r in &report.rest_contacts {
         let subject = Subject::LinkPair(r.links[0].clone(), r.links[1].clone());
         match r.kind {
-            "overlapping" => push(
+            RestKind::Overlapping => push(
                 &REST_OVERLAP,
                 subject,
                 None,
@@ -356,7 +358,7 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                 ),
                 None,
             ),
-            "contained" => push(
+            RestKind::Contained => push(
                 &REST_OVERLAP,
                 subject,
                 None,
