@@ -191,11 +191,13 @@ pub fn triangles_intersect(t1: &[DVec3; 3], t2: &[DVec3; 3]) -> bool {
     if n1.length_squared() == 0.0 || n2.length_squared() == 0.0 {
         return false; // degenerate: no area to touch
     }
-    let d2 = t2.map(|p| snap(n1.dot(p - t1[0]), n1, t2));
+    let e2 = rounding(n1, t2);
+    let d2 = t2.map(|p| snap(n1.dot(p - t1[0]), e2));
     if same_side(&d2) {
         return false;
     }
-    let d1 = t1.map(|p| snap(n2.dot(p - t2[0]), n2, t1));
+    let e1 = rounding(n2, t1);
+    let d1 = t1.map(|p| snap(n2.dot(p - t2[0]), e1));
     if same_side(&d1) {
         return false;
     }
@@ -209,18 +211,19 @@ pub fn triangles_intersect(t1: &[DVec3; 3], t2: &[DVec3; 3]) -> bool {
     a0 <= b1 && b0 <= a1
 }
 
-/// Signed distances this close to zero (relative to the triangle's size) are
-/// rounding, not separation.
-fn snap(d: f64, n: DVec3, t: &[DVec3; 3]) -> f64 {
+/// How close to zero a distance of a corner of `t` along `n` (unscaled) can be
+/// and still be rounding, not separation: relative to the triangle's size.
+fn rounding(n: DVec3, t: &[DVec3; 3]) -> f64 {
     let size = (t[1] - t[0])
         .length()
         .max((t[2] - t[0]).length())
         .max((t[2] - t[1]).length());
-    if d.abs() <= 1e-12 * n.length() * size {
-        0.0
-    } else {
-        d
-    }
+    1e-12 * n.length() * size
+}
+
+/// `d`, or 0 when it is within `rounding` of it.
+fn snap(d: f64, rounding: f64) -> f64 {
+    if d.abs() <= rounding { 0.0 } else { d }
 }
 
 fn same_side(d: &[f64; 3]) -> bool {
