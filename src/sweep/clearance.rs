@@ -90,6 +90,9 @@ impl Motion {
 /// they slide past each other: a flap's edge along its neighbour's side, a knob
 /// turning flush on its panel, a drawer along its carcass. The directions tried
 /// are the still mesh's frame axes (its boxes') and the still triangle's normal.
+/// When the search goes one way only ([`Onward`]), a part moving away from one
+/// it rests on (a door opening off its frame) is also apart for as long as its
+/// own turn or slide does not bring it back across the gap.
 struct Across {
     /// Whether `a` is the still mesh.
     still_a: bool,
@@ -231,8 +234,8 @@ impl Across {
     }
 
     /// Whether the node boxes `ba` (of `a`) and `bb` (of `b`) stay apart along an
-    /// axis of the still mesh's frame while the mover's points, of speed at most
-    /// `speed`, travel `travel`.
+    /// axis of the still mesh's frame while the mover's points travel at most
+    /// `reach`, or, with [`Onward`], as far as their own turn or slide takes them.
     fn boxes_apart(
         &self,
         frames: (&BoxFrame, &BoxFrame),
