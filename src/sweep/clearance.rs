@@ -415,15 +415,7 @@ pub fn triangles_apart(t1: &[DVec3; 3], t2: &[DVec3; 3], d: f64) -> bool {
         if len <= f64::MIN_POSITIVE || !len.is_finite() {
             return false;
         }
-        let n = n / len;
-        let span = |t: &[DVec3; 3]| {
-            let k = t.map(|p| p.dot(n));
-            (k[0].min(k[1]).min(k[2]), k[0].max(k[1]).max(k[2]))
-        };
-        let ((a0, a1), (b0, b1)) = (span(t1), span(t2));
-        // Less the rounding of the projections.
-        let rounding = 1e-12 * (1.0 + a0.abs().max(a1.abs()).max(b0.abs()).max(b1.abs()));
-        (b0 - a1).max(a0 - b1) - rounding >= d
+        separation_sided(t1, t2, n / len).0 >= d
     };
     let normal = |t: &[DVec3; 3]| (t[1] - t[0]).cross(t[2] - t[0]);
     separated_along(normal(t1)) || separated_along(normal(t2)) || triangle_distance(t1, t2) >= d

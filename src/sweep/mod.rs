@@ -1078,7 +1078,7 @@ impl JointContext<'_> {
                         &pairs,
                         (r, limit, end),
                         (q, hit.test),
-                        (graze, out.tolerance_q),
+                        (graze, per_unit),
                     );
                     classes[d] = match before_limit {
                         false => ContactClass::None,
@@ -1299,7 +1299,8 @@ impl JointContext<'_> {
     /// Depth along one direction from its first contact `(qc, test)` to the
     /// end of the search: sampled at [`PROFILE_SAMPLES`] values and the limit,
     /// and the value where it first exceeds `graze` refined by bisection (to an
-    /// eighth of `tol_q`, the tolerance travel). The
+    /// eighth of the tolerance travel; `per_unit`: joint travel per world unit
+    /// of the fastest surface point's motion). The
     /// pair that made the first contact is measured with sides taken just
     /// before it, unless it touched at rest (then from rest, as the open-shell
     /// rest pairs are). Points are looked for past the faces they crossed up to
@@ -1311,7 +1312,7 @@ impl JointContext<'_> {
         pairs: &[PairTest],
         (r, limit, end): (f64, f64, f64),
         (qc, test): (f64, PairTest),
-        (graze, tol_q): (f64, f64),
+        (graze, per_unit): (f64, f64),
     ) -> Penetration {
         let dir = (end - r).signum();
         let scale = self.world.scale;
@@ -1343,17 +1344,16 @@ impl JointContext<'_> {
                 .is_some_and(|&i| self.rest[i].kind == rest::RestKind::Touching),
             _ => false,
         };
-        let rest = self.reference.to_vec();
-        let (sides, from) = match touching {
-            true => (Some(&rest[..]), r),
-            false => (None, q_free),
-        };
+        let sides = touching.then(|| self.reference.to_vec());
+        let from = if touching { r } else { q_free };
         let extra = self
             .world
-            .sheet_pair_here(a, b, near, tol, 2.0 * tol, sides)
+            .sheet_pair_here(a, b, near, tol, 2.0 * tol, sides.as_deref())
             .map(|sp| (sp, from, dir));
+        // The bound the sweep samples by: no surface point moves faster.
+        let speed = 1.0 / per_unit;
+        let tol_q = tol * per_unit;
         let moving = self.kin.moving_links(ji);
-        let speed = self.surface_speed(&self.chains(ji, &moving), &moving, (end - r).abs());
         let mut out = Penetration::default();
         let past = |q: f64| (q - limit) * dir > 0.0;
         let mut samples: Vec<f64> = (0..=PROFILE_SAMPLES)
