@@ -58,6 +58,9 @@ pub const MAX_POINTS: usize = 1024;
 pub struct Sheet {
     tris: Vec<[DVec3; 3]>,
     normals: Vec<DVec3>,
+    /// Per edge `k` (corner `k` to corner `k + 1`): the unit direction in the
+    /// face's plane pointing from the edge into the face.
+    edge_in: Vec<[DVec3; 3]>,
     /// Per edge `k` (corner `k` to corner `k + 1`): a rim or a fold.
     fold: Vec<[bool; 3]>,
     /// Per corner: on a rim or a fold through some other face's edge.
@@ -166,10 +169,18 @@ impl Sheet {
             .iter()
             .map(|c| c.map(|v| on_rim[v as usize]))
             .collect();
+        let edge_in = tris
+            .iter()
+            .zip(&normals)
+            .map(|(t, n)| {
+                std::array::from_fn(|k| n.cross(t[(k + 1) % 3] - t[k]).normalize_or_zero())
+            })
+            .collect();
         Sheet {
             material: vec![material::SHEET; tris.len()],
             part: None,
             solids: None,
+            edge_in,
             tris,
             normals,
             fold,
@@ -253,6 +264,12 @@ impl Sheet {
         self.within(f, foot, tol, ROUNDING * foot.abs().max_element())
     }
 
+    /// Whether `p`, a point on face `f`'s plane, lies on the face itself.
+    fn covers(&self, f: usize, p: DVec3) -> bool {
+        let t = &self.tris[f];
+        (0..3).all(|k| self.edge_in[f][k].dot(p - t[k]) >= 0.0)
+    }
+
     /// Whether the projection of `p` onto face `f`'s plane lies in the face, at
     /// least `margin` from its rims and folds and at most `slack` past its
     /// smooth edges (where the neighbouring face takes over).
@@ -260,11 +277,9 @@ impl Sheet {
         let t = &self.tris[f];
         let n = self.normals[f];
         let mut outside = false;
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            let inward = n.cross(b - a).normalize_or_zero();
-            let e = inward.dot(p - a);
-            let need = if self.fold[f][k] { margin } else { -slack };
+        for ((corner, edge_in), fold) in t.iter().zip(&self.edge_in[f]).zip(&self.fold[f]) {
+            let e = edge_in.dot(p - *corner);
+            let need = if *fold { margin } else { -slack };
             if e < need {
                 return false;
             }
@@ -372,15 +387,52 @@ impl Arc {
     }
 
     /// Where the arc from `p0` last meets the plane through `a` with unit
-    /// normal `n`, if it does.
+    /// normal `n`, if it does. Asked per point and face: within a turn no
+    /// trigonometry, the roots compared by a pseudo-angle.
     fn last_crossing(&self, p0: DVec3, n: DVec3, a: DVec3) -> Option<DVec3> {
         let (centre, perp, side) = self.circle(p0);
         // n·(r(t) − a) = A cos t + B sin t + C.
         let (big_a, big_b, big_c) = (n.dot(perp), n.dot(side), n.dot(centre - a));
-        let r = big_a.hypot(big_b);
-        if r < 1e-12 || big_c.abs() > r {
+        let r2 = big_a * big_a + big_b * big_b;
+        if r2 < 1e-24 || big_c * big_c > r2 {
             return None;
         }
+        if self.psi.abs() >= std::f64::consts::TAU {
+            return self.last_crossing_of_turns(centre, perp, side, [big_a, big_b, big_c]);
+        }
+        // (cos t, sin t) = −C/r · h ± √(1 − C²/r²) · h⊥, h = (A, B)/r.
+        let r = r2.sqrt();
+        let (hx, hy) = (big_a / r, big_b / r);
+        let along = -big_c / r;
+        let across = (1.0 - along * along).max(0.0).sqrt();
+        // Angles measured the way the joint turned, 0 at rest.
+        let flip = self.psi.signum();
+        let end = pseudo_angle(self.end.0, flip * self.end.1);
+        let mut last: Option<(f64, f64, f64)> = None;
+        for sign in [1.0, -1.0] {
+            let (c, s) = (
+                along * hx - sign * across * hy,
+                along * hy + sign * across * hx,
+            );
+            let at = pseudo_angle(c, flip * s);
+            if at <= end && last.is_none_or(|(l, ..)| at > l) {
+                last = Some((at, c, s));
+            }
+        }
+        let (_, c, s) = last?;
+        Some(centre + perp * c + side * s)
+    }
+
+    /// [`Arc::last_crossing`] for a turn of a whole revolution or more, where
+    /// a root can be met more than once.
+    fn last_crossing_of_turns(
+        &self,
+        centre: DVec3,
+        perp: DVec3,
+        side: DVec3,
+        [big_a, big_b, big_c]: [f64; 3],
+    ) -> Option<DVec3> {
+        let r = big_a.hypot(big_b);
         let base = big_b.atan2(big_a);
         let spread = (-big_c / r).clamp(-1.0, 1.0).acos();
         let (lo, hi) = (self.psi.min(0.0), self.psi.max(0.0));
@@ -473,6 +525,8 @@ pub struct Watch {
     /// The point that last kept [`Watch::certified`] short: tried first next
     /// time, so that a certificate that cannot be had costs one point.
     hardest: std::sync::atomic::AtomicUsize,
+    /// The point [`Watch::deepest_above`] last found deepest: tried first.
+    deepest_last: std::sync::atomic::AtomicUsize,
 }
 
 /// The deepest crossing found: excess depth over the allowance (world units)
@@ -501,6 +555,7 @@ impl Watch {
             bulk,
             allowance,
             hardest: std::sync::atomic::AtomicUsize::new(0),
+            deepest_last: std::sync::atomic::AtomicUsize::new(0),
         }
     }
 
@@ -562,7 +617,7 @@ impl Watch {
         reach: f64,
     ) {
         self.allowance = (0..self.points.len())
-            .map(|i| self.point_depth(i, mesh, sheet, x_to_y, None, tol, reach))
+            .map(|i| self.point_depth(i, mesh, sheet, x_to_y, None, [tol, reach, 0.0]))
             .collect();
     }
 
@@ -600,8 +655,17 @@ impl Watch {
     ) -> Option<Deepest> {
         let arc = self.arc(x_to_y, path);
         let bound = mesh.local_aabb().loosened(reach as f32);
-        let mut best: Option<Deepest> = None;
-        for i in 0..self.points.len() {
+        // The deepest point last time is likely the deepest again: asked first,
+        // it lets more points and faces be skipped. Ties go to the lowest index,
+        // so the order does not change the answer.
+        let count = self.points.len();
+        let first = self.deepest_last.load(std::sync::atomic::Ordering::Relaxed) % count.max(1);
+        let mut best: Option<(Deepest, usize)> = None;
+        let beats = |excess: f64, i: usize, best: &Option<(Deepest, usize)>| match best {
+            None => excess > floor,
+            Some((b, j)) => excess > b.excess || (excess == b.excess && i < *j),
+        };
+        for i in (first..count).chain(0..first) {
             let p = x_to_y.transform_point3(self.points[i]);
             if !bound.contains_local_point(p.as_vec3()) {
                 continue;
@@ -611,17 +675,22 @@ impl Watch {
             // rested on the face). Points that cannot beat the deepest so far are
             // skipped, and no face farther than that bound is looked at.
             let moved = p.distance(self.rest[i]) + tol;
-            if moved - self.allowance[i] <= best.map_or(floor, |b| b.excess) {
+            if !beats(moved - self.allowance[i], i, &best) {
                 continue;
             }
             let reach = reach.min(moved + tol);
-            let d = self.point_depth(i, mesh, sheet, x_to_y, arc.as_ref(), tol, reach)
+            let above = self.allowance[i] + best.map_or(floor, |(b, _)| b.excess);
+            let d = self.point_depth(i, mesh, sheet, x_to_y, arc.as_ref(), [tol, reach, above])
                 - self.allowance[i];
-            if d > best.map_or(floor, |b| b.excess) {
-                best = Some(Deepest { excess: d, at: p });
+            if beats(d, i, &best) {
+                best = Some((Deepest { excess: d, at: p }, i));
             }
         }
-        best
+        if let Some((_, i)) = best {
+            self.deepest_last
+                .store(i, std::sync::atomic::Ordering::Relaxed);
+        }
+        best.map(|(b, _)| b)
     }
 
     /// The side of the plane of a face (unit normal `n` through `a`) that point
@@ -802,7 +871,9 @@ impl Watch {
         if best.is_finite() { best } else { 0.0 }
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// The depth of point `i` carried by `x_to_y` past `y`'s faces, looking
+    /// `reach` past it; exact when deeper than `above`, and otherwise at most
+    /// `above` (faces it is no deeper behind are not looked at).
     fn point_depth(
         &self,
         i: usize,
@@ -810,8 +881,7 @@ impl Watch {
         sheet: &Sheet,
         x_to_y: &DAffine3,
         arc: Option<&Arc>,
-        tol: f64,
-        reach: f64,
+        [tol, reach, above]: [f64; 3],
     ) -> f64 {
         let p = x_to_y.transform_point3(self.points[i]);
         let p0 = self.rest[i];
@@ -836,7 +906,7 @@ impl Watch {
                 continue;
             }
             let d = n.dot(p - a);
-            if d.abs() <= depth || d.abs() > reach {
+            if d.abs() <= depth || d.abs() < above || d.abs() > reach {
                 continue;
             }
             let d0 = n.dot(p0 - a);
@@ -854,8 +924,11 @@ impl Watch {
             // Gone through `f`, and still behind the sheet: its foot on `f`'s
             // plane lies on the sheet (on `f` or a coplanar neighbour), not
             // past its rim.
+            // The foot on `f` itself is on the surface; only a foot past `f`'s
+            // edges needs the search for a coplanar neighbour.
+            let foot = p - d * n;
             if sheet.went_through(f, [p0, p], [d0, d], resting, arc, tol)
-                && on_surface(mesh, p - d * n, tol)
+                && (sheet.covers(f, foot) || on_surface(mesh, foot, tol))
             {
                 if *self.embedded[i].get_or_init(|| sheet.encloses(p0)) {
                     return 0.0;
@@ -879,6 +952,12 @@ impl Watch {
         }
         depth
     }
+}
+
+/// A number that grows with the angle of the unit vector `(c, s)` from 0 to
+/// 2π (0 to 4), for ordering angles without trigonometry.
+fn pseudo_angle(c: f64, s: f64) -> f64 {
+    if s >= 0.0 { 1.0 - c } else { 3.0 + c }
 }
 
 /// The closed, outward-wound `faces` as a mesh that tells inside from
@@ -1588,6 +1667,42 @@ mod tests {
         // Half a unit beyond the sharp corner, yet within 0.01 of both long
         // edges' lines: not on the face.
         assert!(!sheet.within(0, DVec3::new(-0.5, 0.0, 0.0), 0.01, 0.01));
+    }
+
+    #[test]
+    fn the_crossing_found_without_trigonometry_is_the_one_the_angles_give() {
+        // Arcs of every extent below a revolution, both ways, against planes
+        // cut at random through their circles: the last crossing by pseudo-angle
+        // is where the angle-solving version, used for whole turns, puts it.
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut met = 0;
+        for _ in 0..2000 {
+            let u = DVec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5).normalize();
+            let psi = (rnd() * 2.0 - 1.0) * 0.999 * std::f64::consts::TAU;
+            let arc = Arc::new(u, DVec3::new(rnd(), rnd(), rnd()), psi);
+            let p0 = DVec3::new(rnd(), rnd(), rnd()) * 2.0;
+            let n = DVec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5).normalize();
+            let (centre, perp, side) = arc.circle(p0);
+            let a = centre + (perp + side) * (rnd() - 0.5);
+            let coefficients = [n.dot(perp), n.dot(side), n.dot(centre - a)];
+            let by_angles = arc.last_crossing_of_turns(centre, perp, side, coefficients);
+            let fast = arc.last_crossing(p0, n, a);
+            match (fast, by_angles) {
+                (Some(x), Some(y)) => {
+                    met += 1;
+                    assert!(x.distance(y) < 1e-9, "{x} against {y}, psi {psi}");
+                }
+                (None, None) => {}
+                other => panic!("{other:?}, psi {psi}"),
+            }
+        }
+        assert!(met > 500, "{met} arcs met their planes");
     }
 
     #[test]
