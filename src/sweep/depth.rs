@@ -58,6 +58,9 @@ pub const MAX_POINTS: usize = 1024;
 pub struct Sheet {
     tris: Vec<[DVec3; 3]>,
     normals: Vec<DVec3>,
+    /// Per face its unit normal and first corner side by side: the plane
+    /// every watched point is measured against, in one cache line.
+    planes: Vec<[DVec3; 2]>,
     /// Per edge `k` (corner `k` to corner `k + 1`): the unit direction in the
     /// face's plane pointing from the edge into the face.
     edge_in: Vec<[DVec3; 3]>,
@@ -176,10 +179,12 @@ impl Sheet {
                 std::array::from_fn(|k| n.cross(t[(k + 1) % 3] - t[k]).normalize_or_zero())
             })
             .collect();
+        let planes = tris.iter().zip(&normals).map(|(t, n)| [*n, t[0]]).collect();
         Sheet {
             material: vec![material::SHEET; tris.len()],
             part: None,
             solids: None,
+            planes,
             edge_in,
             tris,
             normals,
@@ -822,7 +827,7 @@ impl Watch {
             let threshold = self.allowance[i] + tol;
             for f in mesh.bvh().intersect_aabb(&Aabb::new(lo, hi)) {
                 let f = f as usize;
-                let (n, a) = (sheet.normals[f], sheet.tris[f][0]);
+                let [n, a] = sheet.planes[f];
                 if n == DVec3::ZERO {
                     continue;
                 }
@@ -901,7 +906,7 @@ impl Watch {
         let mut past_solid: f64 = 0.0;
         for f in mesh.bvh().intersect_aabb(&query) {
             let f = f as usize;
-            let (n, a) = (sheet.normals[f], sheet.tris[f][0]);
+            let [n, a] = sheet.planes[f];
             if n == DVec3::ZERO {
                 continue;
             }
