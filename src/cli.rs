@@ -138,8 +138,8 @@ pub struct CheckArgs {
     #[arg(long, value_name = "LEN")]
     pub graze: Option<f64>,
     /// Experimental: measure contact depth (open-shell rest pairs by how far
-    /// points cross each other's sheets instead of C008; a depth profile,
-    /// graze / passes-through class and C009 for grazes).
+    /// points cross each other's sheets instead of C008; each direction's
+    /// depth profile to the end of its search).
     #[arg(long)]
     pub depth: bool,
     /// Prove every stretch between sweep samples clear (or find the contact
@@ -417,8 +417,8 @@ pub struct CalibrateArgs {
     #[arg(long, value_name = "LEN")]
     pub graze: Option<f64>,
     /// Experimental: measure contact depth (open-shell rest pairs by how far
-    /// points cross each other's sheets instead of C008; a depth profile,
-    /// graze / passes-through class and C009 for grazes).
+    /// points cross each other's sheets instead of C008; each direction's
+    /// depth profile to the end of its search).
     #[arg(long)]
     pub depth: bool,
     /// Do not test adjacent links against each other (see `check --help`).
@@ -713,7 +713,7 @@ fn check(args: CheckArgs) -> i32 {
         }
     };
     if !lengths_are_positive(&[("--tolerance", args.tolerance), ("--step", args.step)])
-        || !graze_is_valid(args.graze, args.depth)
+        || !graze_is_valid(args.graze)
     {
         return EXIT_USAGE;
     }
@@ -945,7 +945,7 @@ fn calibrate(args: CalibrateArgs) -> i32 {
         Err(code) => return code,
     };
     if !lengths_are_positive(&[("--tolerance", args.tolerance), ("--step", args.step)])
-        || !graze_is_valid(args.graze, args.depth)
+        || !graze_is_valid(args.graze)
     {
         return EXIT_USAGE;
     }
@@ -1488,18 +1488,11 @@ fn export_gltf(args: ExportGltfArgs) -> i32 {
 }
 
 /// Says which length flag is not a positive finite number, if any.
-/// `--graze` may be 0 (every contact counts), never negative or not finite,
-/// and means something only with `--depth` (it classes depths).
-fn graze_is_valid(graze: Option<f64>, depth: bool) -> bool {
+/// `--graze` may be 0 (every contact counts), never negative or not finite.
+fn graze_is_valid(graze: Option<f64>) -> bool {
     match graze {
         Some(g) if !(g >= 0.0 && g.is_finite()) => {
             eprintln!("articheck: --graze must be a length >= 0 in asset units, got {g}");
-            false
-        }
-        Some(_) if !depth => {
-            eprintln!(
-                "articheck: --graze classes contact depths, which only --depth measures\nhint: add --depth"
-            );
             false
         }
         _ => true,

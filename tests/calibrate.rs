@@ -45,9 +45,15 @@ fn copy_dir(from: &Path, to: &Path) {
 }
 
 fn calibrate_and_recheck(urdf: &Path) -> (String, String) {
+    calibrate_and_recheck_with(urdf, &[])
+}
+
+/// The same, calibrating with `flags`.
+fn calibrate_and_recheck_with(urdf: &Path, flags: &[&str]) -> (String, String) {
     let out: PathBuf = urdf.with_file_name("calibrated.urdf");
     let run = articheck()
         .args(["calibrate"])
+        .args(flags)
         .arg(urdf)
         .arg("-o")
         .arg(&out)
@@ -126,17 +132,26 @@ fn calibrate_never_overwrites_the_input_unless_asked() {
     assert_ne!(std::fs::read(&urdf).unwrap(), before);
 }
 
+/// label13's right door grazes its cabinet from 63°, never deeper than the graze depth,
+/// and opens cleanly to its 90° limit in the contact sheet: calibrate keeps that limit.
+/// With `--graze 0` every contact counts, and the limit stops before the graze.
 #[test]
-fn calibrated_shared_asset_passes_the_sweep() {
+fn calibrated_shared_asset_keeps_a_graze_and_passes_the_sweep() {
     let Some(root) = common::shared_assets() else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
     copy_dir(&root.join("urdformer/label13"), &dir.path().join("label13"));
-    let (before, after) = calibrate_and_recheck(&dir.path().join("label13/output/label13.urdf"));
+    let urdf = dir.path().join("label13/output/label13.urdf");
+    let (before, after) = calibrate_and_recheck(&urdf);
+    assert_eq!(
+        before, after,
+        "label13's only contact before a limit is a graze"
+    );
+    let (before, after) = calibrate_and_recheck_with(&urdf, &["--graze", "0"]);
     assert_ne!(
         before, after,
-        "label13's drawer limit passes through its cabinet"
+        "with --graze 0 the grazing door's limit is cut"
     );
 }
 
@@ -174,32 +189,59 @@ fn non_positive_lengths_are_usage_errors() {
     assert!(!out.exists(), "nothing is written for a refused command");
 }
 
-/// `--graze` classes depths, which only `--depth` measures: without it the flag would change
-/// nothing, so both commands refuse it and say what to add.
+/// `--graze` classes contacts with or without `--depth`: door_small's door swings
+/// through its wall (C001), which a graze depth larger than the door makes a graze
+/// (C009, a warning); calibrate then keeps the limit. A negative one is refused.
 #[test]
-fn graze_without_depth_is_a_usage_error_that_says_what_to_add() {
+fn graze_classes_contacts_with_or_without_depth() {
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/door_small/door_small.urdf");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out.urdf");
-    let run = |command: &str, extra: &[&str]| {
-        let mut c = articheck();
-        c.arg(command).arg(&urdf);
-        if command == "calibrate" {
-            c.arg("-o").arg(&out);
-        } else {
-            c.args(["--format", "json"]);
-        }
-        c.args(extra).output().unwrap()
+    let check = |extra: &[&str]| {
+        let run = articheck()
+            .args(["check", "--format", "json"])
+            .args(extra)
+            .arg(&urdf)
+            .output()
+            .unwrap();
+        let report: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+        let sweep = &report["assets"][0]["sweeps"][0];
+        (run.status.code(), sweep["contact_class"]["upper"].clone())
     };
+    for depth in [&[][..], &["--depth"][..]] {
+        assert_eq!(
+            check(depth),
+            (Some(1), "passes-through".into()),
+            "{depth:?}"
+        );
+        let wide = [depth, &["--graze", "10"][..]].concat();
+        assert_eq!(check(&wide), (Some(0), "graze".into()), "{depth:?}");
+    }
+    let kept = articheck()
+        .args(["calibrate", "--graze", "10"])
+        .arg(&urdf)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(kept.status.success());
+    assert_eq!(
+        std::fs::read_to_string(&out).unwrap(),
+        std::fs::read_to_string(&urdf).unwrap(),
+        "a graze keeps its limit"
+    );
     for command in ["check", "calibrate"] {
-        let alone = run(command, &["--graze", "0.01"]);
-        let err = String::from_utf8_lossy(&alone.stderr);
-        assert_eq!(alone.status.code(), Some(2), "{command}: {err}");
-        assert!(err.contains("hint: add --depth"), "{command}: {err}");
-        assert_ne!(
-            run(command, &["--graze", "0.01", "--depth"]).status.code(),
-            Some(2),
-            "{command} with --depth"
+        let mut c = articheck();
+        c.args([command, "--graze=-1"]).arg(&urdf);
+        if command == "calibrate" {
+            c.arg("-o").arg(dir.path().join("refused.urdf"));
+        }
+        let refused = c.output().unwrap();
+        let err = String::from_utf8_lossy(&refused.stderr);
+        assert_eq!(refused.status.code(), Some(2), "{command}: {err}");
+        assert!(
+            err.contains("--graze must be a length >= 0"),
+            "{command}: {err}"
         );
     }
 }

@@ -444,8 +444,9 @@ fn cli_single_pair_directories_and_bad_input() {
     );
 }
 
-/// A shared asset against its calibrated copy (`articheck calibrate`, limits narrowed at the
-/// first contacts): same joints and geometry, so axis and pivot errors are 0 and the reference
+/// A shared asset against its calibrated copy (`articheck calibrate --graze 0`, limits
+/// narrowed at the first contacts: the box's flaps only graze each other, which calibrate
+/// would otherwise leave alone): same joints and geometry, so axis and pivot errors are 0 and the reference
 /// state is identical; the range error is exactly the calibration's change of the limits.
 #[test]
 fn calibrated_copy_differs_only_in_the_ranges() {
@@ -463,7 +464,7 @@ fn calibrated_copy_differs_only_in_the_ranges() {
     std::fs::copy(src.join("mobility.urdf"), dir.join("mobility.urdf")).unwrap();
     let (orig, cal) = (dir.join("mobility.urdf"), dir.join("calibrated.urdf"));
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_articheck"))
-        .arg("calibrate")
+        .args(["calibrate", "--graze", "0"])
         .arg(&orig)
         .arg("-o")
         .arg(&cal)

@@ -467,8 +467,9 @@ fn snap_then_check_gives_no_new_error_on_any_shared_asset() {
         let _ = std::fs::remove_file(&out);
         let before = check_file(f, &options);
         // What is in error: a joint, a link pair, a file. A joint whose error changes kind
-        // (the oven door: blocked at its closed pose before, touching at 0.015 rad after,
-        // the verification having accepted a later contact) is not a new error.
+        // is not a new error. (The oven door grazes its body from its closed pose; its
+        // snap, 3.4 cm onto the hinge line the rules found, made that contact pass through
+        // and is dropped by the verification.)
         let errors = |r: &articheck::report::AssetReport| {
             r.diagnostics
                 .iter()

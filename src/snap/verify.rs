@@ -1,6 +1,7 @@
 //! A snap must not make things worse: each rewritten joint is swept before and
 //! after, and an edit whose first contact comes earlier (by more than the joint's
-//! tolerance travel) in either direction is dropped.
+//! tolerance travel) in either direction, or whose contact before a limit goes
+//! from a graze (or none) to passing through, is dropped.
 //!
 //! The geometric rules can be fooled (a knob whose symmetric shape is centred a
 //! few millimetres off its shaft, a cabinet door whose nearest touching edge is
@@ -22,6 +23,9 @@ pub struct Verdict {
     /// First contact distance from the reference, `[upper, lower]` (null: none).
     pub before: [Option<f64>; 2],
     pub after: [Option<f64>; 2],
+    /// Dropped because a contact before a limit now passes through.
+    #[serde(skip)]
+    pub deeper: bool,
 }
 
 pub struct Verified {
@@ -66,12 +70,16 @@ pub fn snap_verified(
             (None, Some(_)) => true,
             (Some(b), Some(a)) => a < b - slack,
         };
-        let kept = !(earlier(bd[0], ad[0]) || earlier(bd[1], ad[1]));
+        let (bc, ac) = (classes(b.as_ref()), classes(a.as_ref()));
+        let through = sweep::ContactClass::PassesThrough;
+        let deeper = (0..2).any(|k| bc[k] != through && ac[k] == through);
+        let kept = !(earlier(bd[0], ad[0]) || earlier(bd[1], ad[1]) || deeper);
         verdicts.push(Verdict {
             joint: e.joint.clone(),
             kept,
             before: bd,
             after: ad,
+            deeper,
         });
     }
     edits.retain(|e| verdicts.iter().any(|v| v.joint == e.joint && v.kept));
@@ -92,6 +100,12 @@ fn distances(s: Option<&JointSweep>) -> [Option<f64>; 2] {
     [d(&s.first_contact.upper), d(&s.first_contact.lower)]
 }
 
+/// The contact classes `[upper, lower]` (none without a sweep).
+fn classes(s: Option<&JointSweep>) -> [sweep::ContactClass; 2] {
+    s.and_then(|s| s.contact_class.as_ref())
+        .map_or([sweep::ContactClass::None; 2], |c| [c.upper, c.lower])
+}
+
 /// The line a person reads for one verdict.
 pub fn describe(v: &Verdict) -> String {
     let side = |d: Option<f64>| {
@@ -105,10 +119,10 @@ pub fn describe(v: &Verdict) -> String {
         side(v.before[1]),
         side(v.after[0]),
         side(v.after[1]),
-        if v.kept {
-            ""
-        } else {
-            "; contact comes earlier, snap dropped"
+        match (v.kept, v.deeper) {
+            (true, _) => "",
+            (false, true) => "; a contact now passes through, snap dropped",
+            (false, false) => "; contact comes earlier, snap dropped",
         }
     )
 }

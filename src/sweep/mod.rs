@@ -128,6 +128,16 @@ pub struct Penetration {
     pub profile: Vec<[f64; 2]>,
 }
 
+/// How far along a direction its depth profile is sampled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Extent {
+    /// To the end of the search (`--depth`).
+    Search,
+    /// To the limit, and only until the contact is deeper than the graze depth:
+    /// as far as it takes to class it.
+    UntilClassed,
+}
+
 /// Severity of a direction's contact before its limit.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -1008,9 +1018,7 @@ impl JointContext<'_> {
             .options
             .graze
             .unwrap_or_else(|| DEFAULT_GRAZE * self.moving_diagonal(&moving) / self.world.scale);
-        if self.options.depth {
-            out.graze = Some(graze);
-        }
+        out.graze = Some(graze);
         for (d, (limit, end)) in [(UPPER, (limits.1, ends.1)), (LOWER, (limits.0, ends.0))] {
             if d != only {
                 continue;
@@ -1070,35 +1078,48 @@ impl JointContext<'_> {
                             per_unit,
                         );
                     }
-                    if !self.options.depth {
-                        continue;
-                    }
+                    // Without `--depth` a contact past the limit needs no class, and
+                    // one before it only as much of its profile as classes it.
+                    let extent = match (self.options.depth, before_limit) {
+                        (true, _) => Extent::Search,
+                        (false, true) => Extent::UntilClassed,
+                        (false, false) => continue,
+                    };
                     depths[d] = self.penetration(
                         ji,
                         &pairs,
                         (r, limit, end),
                         (q, hit.test),
                         (graze, per_unit),
+                        extent,
                     );
+                    // Deeper than the graze depth before the limit (classing stops
+                    // at the limit, so any depth it found is).
+                    let deep = match extent {
+                        Extent::Search => depths[d].max_depth > graze,
+                        Extent::UntilClassed => depths[d].q_beyond_graze.is_some(),
+                    };
                     classes[d] = match before_limit {
                         false => ContactClass::None,
-                        true if depths[d].max_depth > graze => ContactClass::PassesThrough,
+                        // `--graze 0`: every contact counts, flush ones too.
+                        true if graze <= 0.0 || deep => ContactClass::PassesThrough,
+                        true if self.contained_at_rest(hit.test) => ContactClass::PassesThrough,
                         true => ContactClass::Graze,
                     };
                 }
             }
         }
+        let [lower_p, upper_p] = depths;
         if self.options.depth {
-            let [lower_p, upper_p] = depths;
             out.penetration = Some(Directions {
                 upper: upper_p,
                 lower: lower_p,
             });
-            out.contact_class = Some(Directions {
-                upper: classes[1],
-                lower: classes[0],
-            });
         }
+        out.contact_class = Some(Directions {
+            upper: classes[1],
+            lower: classes[0],
+        });
         out.certified = Directions {
             upper: uncertified[1].is_none(),
             lower: uncertified[0].is_none(),
@@ -1267,13 +1288,13 @@ impl JointContext<'_> {
         q: f64,
         sheets: &[usize],
         extra: Option<&(depth::SheetPair, f64, f64)>,
-        reach: f64,
+        (reach, floor): (f64, f64),
     ) -> (f64, Option<(usize, usize, glam::DVec3)>) {
         let mut qs = self.reference.to_vec();
         qs[ji] = q;
         self.world.pose_links(&qs);
         let tol = self.tol_w as f64;
-        let mut best = (0.0, None);
+        let mut best = (floor, None);
         for &k in sheets {
             // Bands farther apart than any point can be past a face.
             if self.world.sheet_clearance(k, reach) > tol {
@@ -1296,6 +1317,22 @@ impl JointContext<'_> {
         best
     }
 
+    /// Whether one link of `test`'s pair lies wholly inside the other's closed
+    /// mesh at the reference (C005). Its points sit inside the other, and the
+    /// depth measure counts them only coming in, never going out: a block
+    /// sliding out through the wall of the crate it lies in reads 0 deep.
+    fn contained_at_rest(&mut self, test: PairTest) -> bool {
+        let (a, b) = test.links();
+        if let Some(&i) = self.rest_index.get(&key(a, b)) {
+            return self.rest[i].contained;
+        }
+        if !matches!(test, PairTest::Plain(..)) {
+            return false;
+        }
+        self.world.pose_links(self.reference);
+        self.world.contains(a, b)
+    }
+
     /// Depth along one direction from its first contact `(qc, test)` to the
     /// end of the search: sampled at [`PROFILE_SAMPLES`] values and the limit,
     /// and the value where it first exceeds `graze` refined by bisection (to an
@@ -1313,6 +1350,7 @@ impl JointContext<'_> {
         (r, limit, end): (f64, f64, f64),
         (qc, test): (f64, PairTest),
         (graze, per_unit): (f64, f64),
+        extent: Extent,
     ) -> Penetration {
         let dir = (end - r).signum();
         let scale = self.world.scale;
@@ -1368,7 +1406,16 @@ impl JointContext<'_> {
         // depth that fills half of it is measured again farther out, so that a part passing
         // through reads its true depth (up to the moving part's size), not the reach.
         let deepest = self.moving_diagonal(&moving).max(reach);
+        // Classing asks only whether some point gets deeper than the graze depth:
+        // shallower ones are not looked at, and count as that deep for the reach.
+        let floor = match extent {
+            Extent::Search => 0.0,
+            Extent::UntilClassed => graze_w,
+        };
         for q in samples {
+            if extent == Extent::UntilClassed && (past(q) || out.q_beyond_graze.is_some()) {
+                break;
+            }
             // A part folded flat 4 cm through a wall is 4 cm past every face, beyond the
             // first reach. A point that counted at the last sample is at most its travel
             // since deeper; one that starts to count (its foot comes onto a face it had
@@ -1381,12 +1428,16 @@ impl JointContext<'_> {
                     .max(reach)
                     .min(deepest)
             });
-            let (mut d, mut pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), r);
+            let (mut d, mut pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), (r, floor));
             let mut r = r;
             // Half the reach already: a deeper point may lie past it.
             while d >= 0.5 * r && r < deepest {
                 r = (4.0 * r).min(deepest);
-                (d, pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), r);
+                (d, pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), (r, floor));
+            }
+            if pair.is_none() {
+                // Nothing deeper than the floor: as deep as it, for the reach onward.
+                d = floor;
             }
             let depth = d / scale;
             out.profile.push([q, depth]);
@@ -1401,6 +1452,10 @@ impl JointContext<'_> {
                 out.point = pair.map(|(.., at)| (at / scale).to_array());
                 out.links = pair.map(|(x, y, _)| self.moving_first(ji, x, y));
             }
+            if extent == Extent::UntilClassed && d > graze_w {
+                // Classed: where exactly it got that deep is for `--depth` to say.
+                out.q_beyond_graze = Some(q);
+            }
             if out.q_beyond_graze.is_none() && d > graze_w {
                 // Refine between the last shallow sample and this one, to an eighth of
                 // the tolerance travel (a limit calibrated from it keeps a margin of two).
@@ -1410,7 +1465,11 @@ impl JointContext<'_> {
                         break;
                     }
                     let mid = 0.5 * (lo + hi);
-                    if self.depth_at(ji, mid, &sheets, extra.as_ref(), reach).0 > graze_w {
+                    if self
+                        .depth_at(ji, mid, &sheets, extra.as_ref(), (reach, 0.0))
+                        .0
+                        > graze_w
+                    {
                         hi = mid;
                     } else {
                         lo = mid;

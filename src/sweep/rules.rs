@@ -279,8 +279,13 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                         subject.clone(),
                         limit_span,
                         format!(
-                            "joint `{}`: {dir}: `{}` grazes `{}` from q = {:.6} (point {:.4} {:.4} {:.4}), at most {:.3e} deep up to the {declared_text} (graze depth {:.3e})",
-                            s.joint, c.links[0], c.links[1], c.q, c.point[0], c.point[1], c.point[2], depth.max_depth, s.graze.unwrap_or(0.0)
+                            "joint `{}`: {dir}: `{}` grazes `{}` from q = {:.6} (point {:.4} {:.4} {:.4}), {} up to the {declared_text} (graze depth {:.3e})",
+                            s.joint, c.links[0], c.links[1], c.q, c.point[0], c.point[1], c.point[2],
+                            match s.penetration {
+                                Some(_) => format!("at most {:.3e} deep", depth.max_depth),
+                                None => "never deeper than the graze depth".to_string(),
+                            },
+                            s.graze.unwrap_or(0.0)
                         ),
                         Some("the joint axis or pivot is probably slightly off; `--graze 0` counts every contact".to_string()),
                     )
