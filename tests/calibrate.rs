@@ -246,6 +246,35 @@ fn graze_classes_contacts_with_or_without_depth() {
     }
 }
 
+/// The text report's sweep table says each class under the joint's row: without `--depth`
+/// the class alone, with it the depth up to the limit too.
+#[test]
+fn the_text_report_names_the_class_under_the_joint() {
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/door_small/door_small.urdf");
+    let text = |extra: &[&str]| {
+        let run = articheck()
+            .arg("check")
+            .args(extra)
+            .arg(&urdf)
+            .output()
+            .unwrap();
+        String::from_utf8_lossy(&run.stdout).into_owned()
+    };
+    let plain = text(&[]);
+    assert!(
+        plain.contains("contact before limit: upper passes-through, lower none"),
+        "{plain}"
+    );
+    let wide = text(&["--graze", "10"]);
+    assert!(
+        wide.contains("contact before limit: upper graze, lower none"),
+        "{wide}"
+    );
+    let deep = text(&["--depth"]);
+    assert!(deep.contains("depth up to limit: upper "), "{deep}");
+    assert!(!deep.contains("contact before limit"), "{deep}");
+}
+
 /// Two box links without `<inertial>`: a wall (its collision box turned a quarter turn
 /// about z) and a door hinged at the origin whose upper limit, 1.5 rad, swings it
 /// through the wall (first contact near 0.34 rad).

@@ -2,6 +2,7 @@
 
 use super::{AssetReport, Status};
 use crate::diagnostic::{Diagnostic, Severity};
+use crate::sweep::ContactClass;
 use std::fmt::Write;
 
 #[derive(Clone, Copy, Debug, Default)]
@@ -247,18 +248,32 @@ pub fn sweep_table(sweep: &crate::sweep::SweepReport, style: Style) -> String {
             paint(s.status.upper),
             paint(s.status.lower)
         );
-        if let (Some(p), Some(c)) = (&s.penetration, &s.contact_class) {
-            let class = |c: crate::sweep::ContactClass| crate::label::label(c);
-            let _ = writeln!(
-                out,
-                "    {:<28} depth up to limit: upper {:.3e} ({}), lower {:.3e} ({}); graze {:.3e}",
-                "",
-                p.upper.max_depth,
-                class(c.upper),
-                p.lower.max_depth,
-                class(c.lower),
-                s.graze.unwrap_or(0.0)
-            );
+        let class = |c: crate::sweep::ContactClass| crate::label::label(c);
+        match (&s.penetration, &s.contact_class) {
+            (Some(p), Some(c)) => {
+                let _ = writeln!(
+                    out,
+                    "    {:<28} depth up to limit: upper {:.3e} ({}), lower {:.3e} ({}); graze {:.3e}",
+                    "",
+                    p.upper.max_depth,
+                    class(c.upper),
+                    p.lower.max_depth,
+                    class(c.lower),
+                    s.graze.unwrap_or(0.0)
+                );
+            }
+            // Without `--depth` only the class is known; worth a line when there is one.
+            (None, Some(c)) if (c.upper, c.lower) != (ContactClass::None, ContactClass::None) => {
+                let _ = writeln!(
+                    out,
+                    "    {:<28} contact before limit: upper {}, lower {}; graze {:.3e}",
+                    "",
+                    class(c.upper),
+                    class(c.lower),
+                    s.graze.unwrap_or(0.0)
+                );
+            }
+            _ => {}
         }
     }
     out
