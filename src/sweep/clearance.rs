@@ -569,24 +569,10 @@ mod tests {
 
     #[test]
     fn boxes_are_apart_by_their_gap_and_no_more() {
-        use crate::mesh::primitive::cuboid;
-        let make = |half: f32| {
-            let m = cuboid(glam::Vec3::splat(2.0 * half));
-            TriMesh::new(m.vertices, m.triangles).unwrap()
-        };
-        let (a, b) = (make(1.0), make(0.5));
+        let (a, b) = (mesh(glam::Vec3::splat(2.0)), mesh(glam::Vec3::splat(1.0)));
         let pa = DAffine3::IDENTITY;
         // b slides along x at unit speed: `travel` is then a distance.
-        let slide = Motion {
-            chain: vec![ChainJoint {
-                origin: DVec3::ZERO,
-                axis: DVec3::X,
-                rotational: false,
-                gain: 1.0,
-            }],
-            unit: 1.0,
-            span: 1.0,
-        };
+        let slide = one_joint(DVec3::ZERO, DVec3::X, false, 1.0);
         let moving = [None, Some(&slide)];
         for gap in [0.01, 0.3, 2.0] {
             let pb = DAffine3::from_translation(DVec3::new(1.5 + gap, 0.2, -0.1));
@@ -616,6 +602,21 @@ mod tests {
         TriMesh::new(m.vertices, m.triangles).unwrap()
     }
 
+    /// One joint of gain 1 in asset units of 1 (a turn when `rotational`, else
+    /// a slide), `origin` and `axis` in the moving link's frame.
+    fn one_joint(origin: DVec3, axis: DVec3, rotational: bool, span: f64) -> Motion {
+        Motion {
+            chain: vec![ChainJoint {
+                origin,
+                axis,
+                rotational,
+                gain: 1.0,
+            }],
+            unit: 1.0,
+            span,
+        }
+    }
+
     /// A 1 × 1 flap hinged on the x axis beside a wall whose face (normal x) is
     /// 0.01 from the flap's side: turning about x, the flap's points move in planes
     /// x = const, so no travel closes the gap, though its far edge moves at 1 per
@@ -628,16 +629,9 @@ mod tests {
         let flap_at = DAffine3::from_translation(DVec3::new(0.0, 0.5, 0.0));
         let wall = mesh(glam::Vec3::new(0.1, 3.0, 3.0));
         let wall_at = DAffine3::from_translation(DVec3::new(0.56, 0.0, 0.0));
-        let joint = |axis: DVec3, rotational: bool| Motion {
-            chain: vec![ChainJoint {
-                // The hinge, in the flap's frame: its edge at y = 0.
-                origin: DVec3::new(0.0, -0.5, 0.0),
-                axis,
-                rotational,
-                gain: 1.0,
-            }],
-            unit: 1.0,
-            span: 4.0,
+        // The hinge, in the flap's frame: its edge at y = 0.
+        let joint = |axis: DVec3, rotational: bool| {
+            one_joint(DVec3::new(0.0, -0.5, 0.0), axis, rotational, 4.0)
         };
         let apart = |m: &Motion, travel: f64| {
             meshes_apart(
@@ -680,16 +674,7 @@ mod tests {
         let flap_at = DAffine3::from_translation(DVec3::new(0.5, 0.0, 0.0));
         let stop = mesh(glam::Vec3::new(1.0, 0.08, 0.5));
         let stop_at = DAffine3::from_translation(DVec3::new(0.5, 0.06, 0.0));
-        let hinge = Motion {
-            chain: vec![ChainJoint {
-                origin: DVec3::new(-0.5, 0.0, 0.0),
-                axis: DVec3::Z,
-                rotational: true,
-                gain: 1.0,
-            }],
-            unit: 1.0,
-            span: 7.0,
-        };
+        let hinge = one_joint(DVec3::new(-0.5, 0.0, 0.0), DVec3::Z, true, 7.0);
         let apart = |travel: f64, onward: Option<f64>| {
             meshes_apart(
                 &flap,
@@ -723,23 +708,11 @@ mod tests {
 
     #[test]
     fn a_pin_turning_in_its_bore_is_charged_its_own_slow_speed() {
-        use crate::mesh::primitive::cuboid;
         // A 0.2-wide pin on the z axis, a plate 0.05 beyond its face at x = 0.1.
-        let pin = cuboid(glam::Vec3::new(0.2, 0.2, 1.0));
-        let pin = TriMesh::new(pin.vertices, pin.triangles).unwrap();
-        let plate = cuboid(glam::Vec3::new(0.1, 2.0, 2.0));
-        let plate = TriMesh::new(plate.vertices, plate.triangles).unwrap();
+        let pin = mesh(glam::Vec3::new(0.2, 0.2, 1.0));
+        let plate = mesh(glam::Vec3::new(0.1, 2.0, 2.0));
         let at = DAffine3::from_translation(DVec3::new(0.2, 0.0, 0.0));
-        let hinge = |arm: f64| Motion {
-            chain: vec![ChainJoint {
-                origin: DVec3::new(arm, 0.0, 0.0),
-                axis: DVec3::Z,
-                rotational: true,
-                gain: 1.0,
-            }],
-            unit: 1.0,
-            span: 1.0,
-        };
+        let hinge = |arm: f64| one_joint(DVec3::new(arm, 0.0, 0.0), DVec3::Z, true, 1.0);
         // About its own axis the pin's corners move at 0.1·√2 per radian: 0.05
         // of clearance lasts 0.35 rad. Hinged 10 away, the same gap lasts 5 mrad.
         let own = hinge(0.0);

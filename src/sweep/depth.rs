@@ -529,9 +529,26 @@ pub struct Watch {
     embedded: Vec<std::sync::OnceLock<bool>>,
     /// The point that last kept [`Watch::certified`] short: tried first next
     /// time, so that a certificate that cannot be had costs one point.
-    hardest: std::sync::atomic::AtomicUsize,
+    hardest: FirstTry,
     /// The point [`Watch::deepest_above`] last found deepest: tried first.
-    deepest_last: std::sync::atomic::AtomicUsize,
+    deepest_last: FirstTry,
+}
+
+/// A point to try first next time: the walk over `0..count` starts there and
+/// wraps round. Shared by the threads sweeping one pair; only the order depends
+/// on it, never the answer.
+#[derive(Default)]
+struct FirstTry(std::sync::atomic::AtomicUsize);
+
+impl FirstTry {
+    fn order(&self, count: usize) -> impl Iterator<Item = usize> {
+        let first = self.0.load(std::sync::atomic::Ordering::Relaxed) % count.max(1);
+        (first..count).chain(0..first)
+    }
+
+    fn remember(&self, i: usize) {
+        self.0.store(i, std::sync::atomic::Ordering::Relaxed);
+    }
 }
 
 /// The deepest crossing found: excess depth over the allowance (world units)
@@ -559,8 +576,8 @@ impl Watch {
             rest_map: *x_to_y,
             bulk,
             allowance,
-            hardest: std::sync::atomic::AtomicUsize::new(0),
-            deepest_last: std::sync::atomic::AtomicUsize::new(0),
+            hardest: FirstTry::default(),
+            deepest_last: FirstTry::default(),
         }
     }
 
@@ -663,14 +680,12 @@ impl Watch {
         // The deepest point last time is likely the deepest again: asked first,
         // it lets more points and faces be skipped. Ties go to the lowest index,
         // so the order does not change the answer.
-        let count = self.points.len();
-        let first = self.deepest_last.load(std::sync::atomic::Ordering::Relaxed) % count.max(1);
         let mut best: Option<(Deepest, usize)> = None;
         let beats = |excess: f64, i: usize, best: &Option<(Deepest, usize)>| match best {
             None => excess > floor,
             Some((b, j)) => excess > b.excess || (excess == b.excess && i < *j),
         };
-        for i in (first..count).chain(0..first) {
+        for i in self.deepest_last.order(self.points.len()) {
             let p = x_to_y.transform_point3(self.points[i]);
             if !bound.contains_local_point(p.as_vec3()) {
                 continue;
@@ -692,8 +707,7 @@ impl Watch {
             }
         }
         if let Some((_, i)) = best {
-            self.deepest_last
-                .store(i, std::sync::atomic::Ordering::Relaxed);
+            self.deepest_last.remember(i);
         }
         best.map(|(b, _)| b)
     }
@@ -788,14 +802,12 @@ impl Watch {
             return 0.0;
         }
         let mut best = f64::INFINITY;
-        let count = self.points.len();
-        let first = self.hardest.load(std::sync::atomic::Ordering::Relaxed) % count.max(1);
-        for i in (first..count).chain(0..first) {
+        for i in self.hardest.order(self.points.len()) {
             if self.embedded[i].get() == Some(&true) {
                 continue;
             }
             let short = || {
-                self.hardest.store(i, std::sync::atomic::Ordering::Relaxed);
+                self.hardest.remember(i);
                 0.0
             };
             let p = x_to_y.transform_point3(self.points[i]);
