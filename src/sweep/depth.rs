@@ -32,7 +32,10 @@
 //! Each point's depth at the reference is its allowance: a contact is a point
 //! deeper than its allowance plus the tolerance.
 
+mod swept;
+
 use super::material;
+use super::wave::pseudo_angle;
 use crate::fxhash::FxHashMap;
 use glam::{DAffine3, DVec3, Vec3};
 use rapier3d::parry::bounding_volume::{Aabb, BoundingVolume};
@@ -971,12 +974,6 @@ impl Watch {
     }
 }
 
-/// A number that grows with the angle of the unit vector `(c, s)` from 0 to
-/// 2π (0 to 4), for ordering angles without trigonometry.
-fn pseudo_angle(c: f64, s: f64) -> f64 {
-    if s >= 0.0 { 1.0 - c } else { 3.0 + c }
-}
-
 /// The closed, outward-wound `faces` as a mesh that tells inside from
 /// outside; `None` when there are none.
 fn solid_mesh(faces: &[[DVec3; 3]]) -> Option<TriMesh> {
@@ -1136,6 +1133,25 @@ impl SheetPair {
             }
         }
         best
+    }
+
+    /// Whether `a` may go on along `path` from `pa`, `pb` for `travel` (radians
+    /// of a turn, world units of a slide) with no point either way deeper than
+    /// its allowance plus `tol` anywhere on the way ([`Watch::clear_along`]).
+    pub fn clear_along(
+        &self,
+        pa: &DAffine3,
+        pb: &DAffine3,
+        path: Path,
+        [tol, reach]: [f64; 2],
+        travel: f64,
+    ) -> bool {
+        self.sides(pa, pb, path, reach).iter().all(|side| {
+            let (mesh, sheet) = side.faces;
+            let (x_to_y, r) = (&side.x_to_y, side.reach);
+            side.watch
+                .clear_along(mesh, sheet, x_to_y, side.path, tol, r, travel)
+        })
     }
 
     /// Both ways of watching the pair with `a` and `b` at `pa`, `pb`: `a`'s

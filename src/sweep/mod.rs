@@ -22,6 +22,7 @@ pub mod rest;
 pub mod rules;
 pub mod speed;
 pub mod topology;
+pub mod wave;
 pub mod world;
 
 use crate::model::Asset;
@@ -2194,11 +2195,21 @@ impl JointContext<'_> {
         } else {
             1.0 / mover.unit
         };
-        // A little past the target, which the rounding slack would otherwise eat.
-        let radius = 1.01 * target / bounds.per_unit;
+        // A little past the target, which the rounding slack would otherwise eat,
+        // and the tolerance the faces are looked for past it: without it a
+        // failed target, quartered to the floor, could never be proved again.
+        let radius = 1.01 * target / bounds.per_unit + 2.0 * self.tol_w as f64;
         let reach = self.sheet_reach();
         let need = bounds.floor / per_path_unit;
         let tol = self.tol_w as f64;
+        // The whole stretch in closed form first; failing that, as far as the
+        // points' speeds along the faces' normals allow.
+        if self
+            .world
+            .sheet_clear_along(sheet, [tol, reach], target / per_path_unit)
+        {
+            return target;
+        }
         self.world
             .sheet_certified(sheet, tol, reach, [radius, need])
             * per_path_unit

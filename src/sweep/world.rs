@@ -510,6 +510,19 @@ impl World {
         sp.certified(&pa, &pb, path, tol, reach, [radius, need])
     }
 
+    /// Whether sheet pair `i`, going on from the last poses for `travel`, stays
+    /// clear all the way ([`super::depth::SheetPair::clear_along`]).
+    pub fn sheet_clear_along(&self, i: usize, tol_reach: [f64; 2], travel: f64) -> bool {
+        let Some(sp) = self.sheet_pairs.get(i) else {
+            return false;
+        };
+        let (Some(pa), Some(pb)) = (self.poses64[sp.a], self.poses64[sp.b]) else {
+            return false;
+        };
+        let path = self.path_since(sp.a, sp.b, &sp.rest_values);
+        sp.clear_along(&pa, &pb, path, tol_reach, travel)
+    }
+
     /// How far sheet pair `i`'s bands are from any point being `reach` past
     /// its allowance behind a face: their boxes' gap less both.
     pub fn sheet_clearance(&self, i: usize, reach: f64) -> f64 {

@@ -1,0 +1,305 @@
+//! A certificate for a whole stretch of a turn or a slide at once: whether
+//! any watched point could count as deeper than its allowance plus the
+//! tolerance anywhere along it, decided in closed form per point and face.
+//!
+//! [`Watch::certified`] bounds how fast each point's depth behind every
+//! nearby plane can grow, which cannot tell a face from the plane it lies
+//! in: a point of a wheel turning round a faceted axle goes behind the plane
+//! of each facet as soon as it passes the facet's end, and so never got
+//! further than a fraction of a facet. Here a face counts only where the
+//! sampled measure could count it: behind its plane, with the foot on the
+//! plane within the tolerance of some face of the band ([`Watch::deepest`]
+//! asks the same of one pose). Each of those conditions is linear in the
+//! point, so along one turn or slide it is a [`Wave`], and whether they ever
+//! hold together is exact ([`wave::somewhere`]).
+//!
+//! Everything the sampled measure adds to exclude a crossing (the crossing
+//! inside the face, the reach, the part's enclosure) is left out, so the
+//! answer errs only towards "not clear": the sweep then samples.
+
+use super::{Onward, Path, Watch, material};
+use crate::sweep::wave::{self, Stretch, Track, Wave};
+use glam::{DAffine3, DVec3};
+use rapier3d::parry::bounding_volume::Aabb;
+use rapier3d::parry::shape::TriMesh;
+
+impl Watch {
+    /// Whether no point, going on from `x_to_y` along `path` for `travel`
+    /// (radians of a turn, world units of a slide), gets deeper than its
+    /// allowance plus `tol` behind `y`'s faces (`mesh`, `sheet`) at any point
+    /// of the way, as the sampled measure looking `reach` past each point
+    /// would find it. `false` also when the motion is not one turn or slide.
+    #[allow(clippy::too_many_arguments)]
+    pub fn clear_along(
+        &self,
+        mesh: &TriMesh,
+        sheet: &super::Sheet,
+        x_to_y: &DAffine3,
+        path: Path,
+        tol: f64,
+        reach: f64,
+        travel: f64,
+    ) -> bool {
+        let arc = self.arc(x_to_y, path);
+        let Some(onward) = self.onward(x_to_y, path, arc.as_ref()) else {
+            return false;
+        };
+        // Rounding of the f32 meshes the sampled measure reads.
+        let slack = 1e-6
+            * (f64::from(mesh.local_aabb().extents().max_element())
+                + x_to_y.translation.abs().max_element());
+        let mut look = Look {
+            watch: self,
+            mesh,
+            sheet,
+            arc: arc.as_ref(),
+            tol,
+            slack,
+            reach,
+            faces: Vec::new(),
+            edges: Vec::with_capacity(4),
+            scratch: Vec::new(),
+            crossings: Vec::new(),
+            counting: Vec::new(),
+        };
+        // A long way is looked at in pieces about as long as the faces are looked
+        // for around it: one box round a whole turn holds every face of the ring.
+        let piece = 8.0 * (reach + tol);
+        for i in self.hardest.order(self.points.len()) {
+            if self.embedded[i].get() == Some(&true) {
+                continue;
+            }
+            let p = x_to_y.transform_point3(self.points[i]);
+            let whole = match onward {
+                Onward::Turn { u, c } => Track::turn(p, u, c),
+                Onward::Slide(t) => Track::slide(p, t),
+            };
+            let pieces = (whole.speed() * travel / piece).ceil().clamp(1.0, 64.0);
+            let stretch = Stretch::new(travel / pieces);
+            for k in 0..pieces as usize {
+                if !look.piece_clear(i, p, &whole, k as f64 * stretch.end, &stretch) {
+                    self.hardest.remember(i);
+                    return false;
+                }
+            }
+        }
+        true
+    }
+}
+
+/// One certificate's view of a watch against a band, and its reused buffers.
+struct Look<'a> {
+    watch: &'a Watch,
+    mesh: &'a TriMesh,
+    sheet: &'a super::Sheet,
+    arc: Option<&'a super::Arc>,
+    tol: f64,
+    slack: f64,
+    reach: f64,
+    faces: Vec<u32>,
+    edges: Vec<Wave>,
+    scratch: Vec<f64>,
+    crossings: Vec<f64>,
+    counting: Vec<(f64, f64)>,
+}
+
+impl Look<'_> {
+    /// Whether point `i` (at `p` now, going on along `whole`) stays clear on
+    /// the piece of its way from `start` for `stretch`.
+    fn piece_clear(
+        &mut self,
+        i: usize,
+        p: DVec3,
+        whole: &Track,
+        start: f64,
+        stretch: &Stretch,
+    ) -> bool {
+        let (w, sheet, tol, slack) = (self.watch, self.sheet, self.tol, self.slack);
+        let track = whole.from(start);
+        let end = stretch.end;
+        // A face counted is within `reach` of the point; a face its foot lies
+        // on, within a tolerance more.
+        let (lo, hi) = track.bounds(stretch);
+        let pad = DVec3::splat(self.reach + tol + slack);
+        let query = Aabb::new((lo - pad).as_vec3(), (hi + pad).as_vec3());
+        self.faces.clear();
+        self.faces.extend(self.mesh.bvh().intersect_aabb(&query));
+        let threshold = w.allowance[i] + tol - slack;
+        for fi in 0..self.faces.len() {
+            let f = self.faces[fi] as usize;
+            let [n, a] = sheet.planes[f];
+            if n == DVec3::ZERO {
+                continue;
+            }
+            let d0 = n.dot(w.rest[i] - a);
+            let Some(side0) = w.rest_side(i, n, a, d0, tol) else {
+                continue;
+            };
+            let m = sheet.material[f];
+            if m != material::SHEET && side0 != f64::from(m) {
+                continue;
+            }
+            // How far behind the plane, past the threshold.
+            let (behind, h) = (-side0 * n, -side0 * n.dot(a));
+            let deep = track.wave(behind, h + threshold);
+            if deep.max_on(stretch) <= 0.0 {
+                continue;
+            }
+            // Where face `f` can count: from a crossing of its plane inside it to
+            // the next crossing. A resting point's crossing is its rest position
+            // wherever it goes, so it counts everywhere or nowhere.
+            self.counting.clear();
+            let resting = d0.abs() <= tol;
+            let now = n.dot(p - a);
+            let ends = [w.rest[i], p];
+            if resting {
+                if !sheet.went_through(f, ends, [d0, now], true, self.arc, tol) {
+                    continue;
+                }
+                self.counting.push((0.0, end));
+            } else {
+                let plane = track.wave(behind, h);
+                // Counting at the start of the piece: behind the plane, and the
+                // last crossing before it (on the way since now, or before) inside.
+                let mut counts = plane.at(0.0) > 0.0 && {
+                    self.crossings.clear();
+                    whole
+                        .wave(behind, h)
+                        .zeros((0.0, start), &mut self.crossings);
+                    match self.crossings.iter().copied().reduce(f64::max) {
+                        Some(z) => self.inside(f, (n, a), whole.at(z)),
+                        None => sheet.went_through(f, ends, [d0, now], false, self.arc, tol),
+                    }
+                };
+                if !sheet_box_meets(&sheet.tris[f], (lo, hi), tol + slack) {
+                    // This piece of its way never comes near the face: no
+                    // crossing inside it.
+                    if counts {
+                        self.counting
+                            .push((0.0, plane.first_zero((0.0, end)).unwrap_or(end)));
+                    }
+                } else {
+                    self.crossings.clear();
+                    plane.zeros((0.0, end), &mut self.crossings);
+                    self.crossings.sort_unstable_by(f64::total_cmp);
+                    self.crossings.push(end);
+                    let mut from = 0.0;
+                    for c in 0..self.crossings.len() {
+                        let z = self.crossings[c];
+                        if counts {
+                            self.counting.push((from, z));
+                        }
+                        counts = self.inside(f, (n, a), track.at(z));
+                        from = z;
+                    }
+                }
+            }
+            if self.counting.is_empty() {
+                continue;
+            }
+            for gi in 0..self.faces.len() {
+                let corners = sheet.tris[self.faces[gi] as usize];
+                let edges = &mut self.edges;
+                if !foot_region(&corners, (n, a), tol + slack, |m, h| {
+                    edges.push(track.wave(m, h))
+                }) {
+                    continue;
+                }
+                // Mostly some side of the region is never reached.
+                let found = self.edges.iter().all(|e| e.min_on(stretch) <= 0.0)
+                    && self
+                        .counting
+                        .iter()
+                        .any(|&span| wave::somewhere(span, deep, &self.edges, &mut self.scratch));
+                self.edges.clear();
+                if found {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// Whether a crossing of face `f`'s plane (unit normal `n` through `a`) at
+    /// `x` is one through the face, as [`super::Sheet::went_through`] decides it,
+    /// with the rounding its own computation of `x` may differ by.
+    fn inside(&self, f: usize, (n, a): (DVec3, DVec3), x: DVec3) -> bool {
+        let foot = x - n.dot(x - a) * n;
+        let loose = super::ROUNDING * foot.abs().max_element() + self.slack;
+        self.sheet.within(f, foot, self.tol - self.slack, loose)
+    }
+}
+
+/// Half-planes `m·x ≤ h` (in the plane through `a` of unit normal `n`)
+/// holding every point of that plane within `pad` of a point of triangle `t`
+/// that lies within `pad` of the plane: the part of `t` in that slab, laid
+/// flat, its edges pushed out by `pad` (for a part seen edge-on, the strip
+/// round it). `false` when no part of `t` is that close to the plane.
+fn foot_region(
+    t: &[DVec3; 3],
+    (n, a): (DVec3, DVec3),
+    pad: f64,
+    mut half_plane: impl FnMut(DVec3, f64),
+) -> bool {
+    let mut part: Vec<DVec3> = t.to_vec();
+    for side in [1.0, -1.0] {
+        part = clip(&part, |x| side * n.dot(x - a) - pad);
+    }
+    if part.is_empty() {
+        return false;
+    }
+    let flat: Vec<DVec3> = part.iter().map(|&x| x - n.dot(x - a) * n).collect();
+    let k = flat.len();
+    let twice_area: f64 = (0..k)
+        .map(|i| n.dot(flat[i].cross(flat[(i + 1) % k])))
+        .sum();
+    let (mut far, mut span) = ((flat[0], flat[0]), 0.0);
+    for x in &flat {
+        for y in &flat {
+            if x.distance_squared(*y) > span {
+                (far, span) = ((*x, *y), x.distance_squared(*y));
+            }
+        }
+    }
+    if twice_area.abs() > 1e-9 * span && twice_area != 0.0 {
+        for i in 0..k {
+            let e = flat[(i + 1) % k] - flat[i];
+            if let Some(out) = (e.cross(n) * twice_area.signum()).try_normalize() {
+                half_plane(out, out.dot(flat[i]) + pad);
+            }
+        }
+        return true;
+    }
+    let (start, end) = far;
+    let along = (end - start)
+        .try_normalize()
+        .unwrap_or_else(|| n.any_orthonormal_vector());
+    let across = n.cross(along);
+    half_plane(across, across.dot(start) + pad);
+    half_plane(-across, -across.dot(start) + pad);
+    half_plane(along, along.dot(end) + pad);
+    half_plane(-along, -along.dot(start) + pad);
+    true
+}
+
+/// Whether triangle `t`'s box comes within `pad` of the box `(lo, hi)`.
+fn sheet_box_meets(t: &[DVec3; 3], (lo, hi): (DVec3, DVec3), pad: f64) -> bool {
+    let (tlo, thi) = (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
+    (tlo - pad).cmple(hi).all() && (thi + pad).cmpge(lo).all()
+}
+
+/// The convex polygon `p` cut to where `f ≤ 0` (`f` affine).
+fn clip(p: &[DVec3], f: impl Fn(DVec3) -> f64) -> Vec<DVec3> {
+    let mut out = Vec::with_capacity(p.len() + 1);
+    for i in 0..p.len() {
+        let (x, y) = (p[i], p[(i + 1) % p.len()]);
+        let (fx, fy) = (f(x), f(y));
+        if fx <= 0.0 {
+            out.push(x);
+        }
+        if (fx < 0.0 && fy > 0.0) || (fx > 0.0 && fy < 0.0) {
+            out.push(x + (y - x) * (fx / (fx - fy)));
+        }
+    }
+    out
+}
