@@ -595,6 +595,24 @@ fn rigid_groups(kin: &Kinematics) -> Vec<usize> {
     (0..group.len()).map(|i| find(&mut group, i)).collect()
 }
 
+/// Joint travel per unit of the path (radians of a turn, world units of a
+/// slide) by which links `a` and `b` move relative to each other when only
+/// one of them moves, by one joint at unit gain: the motion is then one turn
+/// or one slide.
+fn one_turn_or_slide(motions: &HashMap<usize, Motion>, a: usize, b: usize) -> Option<f64> {
+    let movers: Vec<&Motion> = [a, b].iter().filter_map(|l| motions.get(l)).collect();
+    let [mover] = movers.as_slice() else {
+        return None;
+    };
+    let [joint] = mover.chain.as_slice() else {
+        return None;
+    };
+    (joint.gain == 1.0).then(|| match joint.rotational {
+        true => 1.0,
+        false => 1.0 / mover.unit,
+    })
+}
+
 /// `close` lists the pairs whose boxes come within `tol_w` ([`broad::RestBoxes::pairs_within`]):
 /// no other pair can touch, overlap or hold the other; `None` asks every pair.
 fn find_rest_contacts(
@@ -2180,20 +2198,8 @@ impl JointContext<'_> {
             return 0.0;
         }
         let sp = &self.world.sheet_pairs[sheet];
-        let movers: Vec<&Motion> = [sp.a, sp.b].iter().filter_map(|l| motions.get(l)).collect();
-        let [mover] = movers.as_slice() else {
+        let Some(per_path_unit) = one_turn_or_slide(motions, sp.a, sp.b) else {
             return 0.0;
-        };
-        let [joint] = mover.chain.as_slice() else {
-            return 0.0;
-        };
-        if joint.gain != 1.0 {
-            return 0.0;
-        }
-        let per_path_unit = if joint.rotational {
-            1.0
-        } else {
-            1.0 / mover.unit
         };
         // A little past the target, which the rounding slack would otherwise eat,
         // and the tolerance the faces are looked for past it: without it a

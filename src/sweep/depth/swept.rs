@@ -303,3 +303,109 @@ fn clip(p: &[DVec3], f: impl Fn(DVec3) -> f64) -> Vec<DVec3> {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Path, Sheet, Watch};
+    use glam::{DAffine3, DVec3, Vec3};
+    use rapier3d::parry::shape::TriMesh;
+    use std::f64::consts::{PI, TAU};
+
+    const SIDES: usize = 24;
+
+    /// The open side of an axle along z: a prism on the regular `SIDES`-gon of
+    /// circumradius 1, z from −½ to ½.
+    fn axle() -> TriMesh {
+        let corner = |k: usize, z: f32| {
+            let t = TAU * k as f64 / SIDES as f64;
+            Vec3::new(t.cos() as f32, t.sin() as f32, z)
+        };
+        let vertices: Vec<Vec3> = (0..SIDES)
+            .flat_map(|k| [corner(k, -0.5), corner(k, 0.5)])
+            .collect();
+        let indices = (0..SIDES as u32)
+            .flat_map(|k| {
+                let (a, b) = (2 * k, 2 * ((k + 1) % SIDES as u32));
+                [[a, b, b + 1], [a, b + 1, a + 1]]
+            })
+            .collect();
+        TriMesh::new(vertices, indices).unwrap()
+    }
+
+    /// Points of a wheel's bore over the axle's corners and over the middles of
+    /// its faces, at two heights: `gap` off the axle, faceted like it, or `gap`
+    /// off its corners all round (`round`).
+    fn bore(gap: f64, round: bool) -> Watch {
+        let apothem = (PI / SIDES as f64).cos();
+        let points = (0..2 * SIDES)
+            .flat_map(|k| {
+                let t = PI * k as f64 / SIDES as f64;
+                let r = if k % 2 == 0 || round { 1.0 } else { apothem } + gap;
+                [-0.2, 0.2].map(|z| DVec3::new(r * t.cos(), r * t.sin(), z))
+            })
+            .collect();
+        let bulk = [DVec3::new(1.5, 0.0, 0.0), DVec3::ZERO];
+        Watch::new(points, &DAffine3::IDENTITY, bulk)
+    }
+
+    fn turned(q: f64) -> (DAffine3, Path) {
+        let path = Path::Arc {
+            turn: q,
+            axis: DVec3::Z,
+        };
+        (DAffine3::from_rotation_z(q), path)
+    }
+
+    /// The first of `n` samples of a whole turn from `from` at which some point
+    /// is more than `tol` deeper than at rest.
+    fn first_sampled(w: &Watch, faces: (&TriMesh, &Sheet), from: f64, tol: f64) -> Option<f64> {
+        (1..=2000)
+            .map(|k| from + TAU * k as f64 / 2000.0)
+            .find(|&q| {
+                let (m, path) = turned(q);
+                w.deepest(faces.0, faces.1, &m, path, tol, 5.0 * tol)
+                    .is_some_and(|d| d.excess > tol)
+            })
+    }
+
+    #[test]
+    fn a_round_bore_on_a_faceted_axle_is_clear_for_a_whole_turn_where_no_sample_finds_it_deep() {
+        // A round bore a tolerance off the axle's corners: every point of it goes
+        // behind the plane of each face once past the face's end, and never
+        // through a face.
+        let (mesh, tol) = (axle(), 0.004);
+        let sheet = Sheet::new(&mesh);
+        let w = bore(tol, true);
+        let from = 0.01;
+        assert_eq!(first_sampled(&w, (&mesh, &sheet), from, tol), None);
+        let (m, path) = turned(from);
+        assert!(w.clear_along(&mesh, &sheet, &m, path, tol, 5.0 * tol, TAU));
+        // The speed bound sees the faces' planes, not the faces: a bore point
+        // goes behind the plane of each face once past its corner.
+        let local = w.certified(&mesh, &sheet, &m, path, tol, 5.0 * tol, [10.0, 0.0]);
+        assert!(local < 0.5, "{local}");
+    }
+
+    #[test]
+    fn a_bore_that_grinds_its_axle_is_not_clear_past_the_first_sample_that_finds_it() {
+        // A bore faceted like the axle, half a tolerance off it: its face middles
+        // pass 1 − cos(π/24) − ½ tol ≈ 8 tol behind the axle's corners.
+        let (mesh, tol) = (axle(), 0.001);
+        let sheet = Sheet::new(&mesh);
+        let w = bore(0.5 * tol, false);
+        let from = 0.01;
+        let deep = first_sampled(&w, (&mesh, &sheet), from, tol).expect("grinds");
+        let (m, path) = turned(from);
+        let clear = |travel: f64| w.clear_along(&mesh, &sheet, &m, path, tol, 5.0 * tol, travel);
+        assert!(!clear(deep - from + 1e-6));
+        assert!(!clear(TAU));
+        // Clear up to where it first could be deep, which no sample finds before.
+        let shortest = (1..=400)
+            .map(|k| (deep - from) * k as f64 / 400.0)
+            .find(|&t| !clear(t))
+            .expect("not clear by the first deep sample");
+        assert!(from + shortest <= deep + 1e-9);
+        // And most of the way there: the faces it grinds are the ones it reaches.
+        assert!(from + shortest >= 0.9 * deep, "{shortest} {deep}");
+    }
+}
