@@ -7,15 +7,18 @@
 //! in: a point of a wheel turning round a faceted axle goes behind the plane
 //! of each facet as soon as it passes the facet's end, and so never got
 //! further than a fraction of a facet. Here a face counts only where the
-//! sampled measure could count it: behind its plane, with the foot on the
-//! plane within the tolerance of some face of the band ([`Watch::deepest`]
-//! asks the same of one pose). Each of those conditions is linear in the
-//! point, so along one turn or slide it is a [`Wave`], and whether they ever
-//! hold together is exact ([`wave::somewhere`]).
+//! sampled measure could count it ([`Watch::deepest`] asks the same of one
+//! pose): behind its plane, from a crossing of the plane inside the face
+//! until the next crossing, with the foot on the plane within the tolerance
+//! of some face of the band. Each of those conditions is linear in the
+//! point, so along one turn or slide it is a [`Wave`]; where the plane is
+//! crossed and whether the rest ever hold together are exact
+//! ([`wave::somewhere`]).
 //!
-//! Everything the sampled measure adds to exclude a crossing (the crossing
-//! inside the face, the reach, the part's enclosure) is left out, so the
-//! answer errs only towards "not clear": the sweep then samples.
+//! What else the sampled measure uses to rule a point out (the reach, the
+//! part's enclosure, the depth inside a solid) is left out, and every margin
+//! is widened by the rounding of the f32 meshes, so the answer errs only
+//! towards "not clear": the sweep then samples.
 
 use super::{Onward, Path, Watch, material};
 use crate::sweep::wave::{self, Stretch, Track, Wave};
@@ -171,6 +174,11 @@ impl Look<'_> {
                         None => sheet.went_through(f, ends, [d0, now], false, self.arc, tol),
                     }
                 };
+                // On the plane at the start (within rounding): crossing there, which
+                // the zeros inside the piece leave out.
+                if plane.at(0.0).abs() <= slack {
+                    counts = counts || self.inside(f, (n, a), track.at(0.0));
+                }
                 if !sheet_box_meets(&sheet.tris[f], (lo, hi), tol + slack) {
                     // This piece of its way never comes near the face: no
                     // crossing inside it.
@@ -241,6 +249,10 @@ fn foot_region(
     pad: f64,
     mut half_plane: impl FnMut(DVec3, f64),
 ) -> bool {
+    let off = t.map(|c| n.dot(c - a));
+    if off.iter().all(|&o| o > pad) || off.iter().all(|&o| o < -pad) {
+        return false;
+    }
     let mut part: Vec<DVec3> = t.to_vec();
     for side in [1.0, -1.0] {
         part = clip(&part, |x| side * n.dot(x - a) - pad);
