@@ -36,8 +36,8 @@ pub enum Command {
         code: Option<String>,
     },
     /// Sweep a URDF and write a copy whose limits stop at the first contacts
-    /// (only the `lower`/`upper` values of the affected <limit> elements change);
-    /// `--inertia` also writes computed <inertial> elements, `--inertia --no-limits`
+    /// (only the `lower`/`upper` values of the affected `<limit>` elements change);
+    /// `--inertia` also writes computed `<inertial>` elements, `--inertia --no-limits`
     /// only those.
     Calibrate(CalibrateArgs),
     /// Snap joint axes and pivots to the geometry (hinge lines, symmetry axes, bounding

@@ -372,7 +372,7 @@ pub fn auto_camera(scenes: &[(&Scene, &SceneBvh)], bounds: (Vec3, Vec3), aspect:
     cameras[best.0]
 }
 
-/// A joint's contact sheet for `view` (`None`: [`auto_view`]), every tile from the same camera
+/// A joint's contact sheet for `view` (`None`: [`auto_camera`]), every tile from the same camera
 /// (framed to the union of all states) so the tiles compare directly.
 pub fn joint_sheet(
     view: &AssetView,

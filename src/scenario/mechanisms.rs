@@ -50,7 +50,7 @@ pub(super) fn contact(
     })
 }
 
-/// The door of [`super::cabinet::door`] with its limits, thickness, wall and extras chosen.
+/// A cabinet door on a hinge, with its limits, thickness and the wall it may meet chosen.
 pub struct Door {
     pub scale: f64,
     pub thickness: f64,

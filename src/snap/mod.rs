@@ -9,7 +9,7 @@
 //!   nearest face normal of the [`obb`] (axes from the face normals) through the box's centre line; neither
 //!   convincing: `ambiguous`;
 //! * limited rotations: the [`boundary`] line between the part and its parent;
-//! * [`write`] turns the suggestions into byte-preserving URDF edits that keep every
+//! * [`mod@write`] turns the suggestions into byte-preserving URDF edits that keep every
 //!   element where it was at q = 0; [`rules`] reports the measured offsets.
 
 pub mod boundary;

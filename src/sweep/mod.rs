@@ -1038,13 +1038,14 @@ impl JointContext<'_> {
             .graze
             .unwrap_or_else(|| DEFAULT_GRAZE * self.moving_diagonal(&moving) / self.world.scale);
         out.graze = Some(graze);
-        for (d, (limit, end)) in [(UPPER, (limits.1, ends.1)), (LOWER, (limits.0, ends.0))] {
-            if d != only {
-                continue;
-            }
+        let (d, (limit, end)) = match only {
+            UPPER => (UPPER, (limits.1, ends.1)),
+            _ => (LOWER, (limits.0, ends.0)),
+        };
+        'direction: {
             if (end - r).abs() <= f64::EPSILON * r.abs().max(1.0) {
                 free[d] = r;
-                continue;
+                break 'direction;
             }
             let search = self.first_contact(ji, &pairs, &motions, r, end, per_unit);
             uncertified[d] = search.gaps.first.map(|g| proof::Uncertified {
@@ -1056,7 +1057,7 @@ impl JointContext<'_> {
             if let Some(stopped) = search.gave_up {
                 free[d] = stopped;
                 status[d] = Status::NotSwept;
-                continue;
+                break 'direction;
             }
             match search.hit {
                 None => {
@@ -1102,7 +1103,7 @@ impl JointContext<'_> {
                     let extent = match (self.options.depth, before_limit) {
                         (true, _) => Extent::Search,
                         (false, true) => Extent::UntilClassed,
-                        (false, false) => continue,
+                        (false, false) => break 'direction,
                     };
                     depths[d] = self.penetration(
                         ji,
