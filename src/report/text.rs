@@ -248,7 +248,7 @@ pub fn sweep_table(sweep: &crate::sweep::SweepReport, style: Style) -> String {
             paint(s.status.upper),
             paint(s.status.lower)
         );
-        let class = |c: crate::sweep::ContactClass| crate::label::label(c);
+        let class = |c: ContactClass| crate::label::label(c);
         match (&s.penetration, &s.contact_class) {
             (Some(p), Some(c)) => {
                 let _ = writeln!(

@@ -1038,9 +1038,10 @@ impl JointContext<'_> {
             .graze
             .unwrap_or_else(|| DEFAULT_GRAZE * self.moving_diagonal(&moving) / self.world.scale);
         out.graze = Some(graze);
-        let (d, (limit, end)) = match only {
-            UPPER => (UPPER, (limits.1, ends.1)),
-            _ => (LOWER, (limits.0, ends.0)),
+        let d = only;
+        let (limit, end) = match d {
+            UPPER => (limits.1, ends.1),
+            _ => (limits.0, ends.0),
         };
         'direction: {
             if (end - r).abs() <= f64::EPSILON * r.abs().max(1.0) {
@@ -2202,12 +2203,7 @@ impl JointContext<'_> {
         let Some(per_path_unit) = one_turn_or_slide(motions, sp.a, sp.b) else {
             return 0.0;
         };
-        // A little past the target, which the rounding slack would otherwise eat,
-        // and the tolerance the faces are looked for past it: without it a
-        // failed target, quartered to the floor, could never be proved again.
-        let radius = 1.01 * target / bounds.per_unit + 2.0 * self.tol_w as f64;
         let reach = self.sheet_reach();
-        let need = bounds.floor / per_path_unit;
         let tol = self.tol_w as f64;
         // The whole stretch in closed form first; failing that, as far as the
         // points' speeds along the faces' normals allow.
@@ -2217,6 +2213,11 @@ impl JointContext<'_> {
         {
             return target;
         }
+        // A little past the target, which the rounding slack would otherwise eat,
+        // and the tolerance the faces are looked for past it: without it a
+        // failed target, quartered to the floor, could never be proved again.
+        let radius = 1.01 * target / bounds.per_unit + 2.0 * tol;
+        let need = bounds.floor / per_path_unit;
         self.world
             .sheet_certified(sheet, tol, reach, [radius, need])
             * per_path_unit

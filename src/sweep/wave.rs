@@ -201,13 +201,6 @@ impl Wave {
             }
         }
     }
-
-    /// The first zero inside `(from, to)`.
-    pub fn first_zero(&self, span: (f64, f64)) -> Option<f64> {
-        let mut out = Vec::new();
-        self.zeros(span, &mut out);
-        out.into_iter().reduce(f64::min)
-    }
 }
 
 /// Whether some δ in `[from, to]` has `above(δ) > 0` and every one of
@@ -325,6 +318,9 @@ mod tests {
         for (g, w) in out.iter().zip(want) {
             assert!((g - w).abs() < 1e-12);
         }
-        assert!((w.first_zero((1.5, 9.0)).unwrap() - (TAU - third)).abs() < 1e-12);
+        out.clear();
+        w.zeros((1.5, 9.0), &mut out);
+        let first = out.iter().copied().reduce(f64::min).unwrap();
+        assert!((first - (TAU - third)).abs() < 1e-12);
     }
 }

@@ -445,6 +445,16 @@ impl World {
         Some(sum / v.len().max(1) as f64)
     }
 
+    /// Sheet pair `sp`'s two links at the last poses, and the path from where
+    /// its sides were taken to there.
+    fn posed(
+        &self,
+        sp: &super::depth::SheetPair,
+    ) -> Option<(DAffine3, DAffine3, super::depth::Path)> {
+        let (pa, pb) = (self.poses64[sp.a]?, self.poses64[sp.b]?);
+        Some((pa, pb, self.path_since(sp.a, sp.b, &sp.rest_values)))
+    }
+
     /// The deepest excess crossing of sheet pair `sp` (stored in the world or
     /// not) at the last poses.
     pub fn loose_sheet_depth(
@@ -453,8 +463,7 @@ impl World {
         [tol, reach]: [f64; 2],
         floor: f64,
     ) -> Option<super::depth::Deepest> {
-        let (pa, pb) = (self.poses64[sp.a]?, self.poses64[sp.b]?);
-        let path = self.path_since(sp.a, sp.b, &sp.rest_values);
+        let (pa, pb, path) = self.posed(sp)?;
         sp.deepest(&pa, &pb, path, [tol, reach], floor)
     }
 
@@ -500,27 +509,19 @@ impl World {
     /// deeper than its allowance plus `tol`, or 0 when less than `need`
     /// ([`super::depth::SheetPair::certified`]).
     pub fn sheet_certified(&self, i: usize, tol: f64, reach: f64, [radius, need]: [f64; 2]) -> f64 {
-        let Some(sp) = self.sheet_pairs.get(i) else {
-            return 0.0;
-        };
-        let (Some(pa), Some(pb)) = (self.poses64[sp.a], self.poses64[sp.b]) else {
-            return 0.0;
-        };
-        let path = self.path_since(sp.a, sp.b, &sp.rest_values);
-        sp.certified(&pa, &pb, path, tol, reach, [radius, need])
+        let sp = self.sheet_pairs.get(i);
+        sp.and_then(|sp| Some((sp, self.posed(sp)?)))
+            .map_or(0.0, |(sp, (pa, pb, path))| {
+                sp.certified(&pa, &pb, path, tol, reach, [radius, need])
+            })
     }
 
     /// Whether sheet pair `i`, going on from the last poses for `travel`, stays
     /// clear all the way ([`super::depth::SheetPair::clear_along`]).
     pub fn sheet_clear_along(&self, i: usize, tol_reach: [f64; 2], travel: f64) -> bool {
-        let Some(sp) = self.sheet_pairs.get(i) else {
-            return false;
-        };
-        let (Some(pa), Some(pb)) = (self.poses64[sp.a], self.poses64[sp.b]) else {
-            return false;
-        };
-        let path = self.path_since(sp.a, sp.b, &sp.rest_values);
-        sp.clear_along(&pa, &pb, path, tol_reach, travel)
+        let sp = self.sheet_pairs.get(i);
+        sp.and_then(|sp| Some((sp, self.posed(sp)?)))
+            .is_some_and(|(sp, (pa, pb, path))| sp.clear_along(&pa, &pb, path, tol_reach, travel))
     }
 
     /// How far sheet pair `i`'s bands are from any point being `reach` past

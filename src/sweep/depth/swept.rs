@@ -179,18 +179,20 @@ impl Look<'_> {
                 if plane.at(0.0).abs() <= slack {
                     counts = counts || self.inside(f, (n, a), track.at(0.0));
                 }
-                if !sheet_box_meets(&sheet.tris[f], (lo, hi), tol + slack) {
-                    // This piece of its way never comes near the face: no
-                    // crossing inside it.
-                    if counts {
-                        self.counting
-                            .push((0.0, plane.first_zero((0.0, end)).unwrap_or(end)));
-                    }
+                let meets = triangle_box_meets(&sheet.tris[f], (lo, hi), tol + slack);
+                if !counts && !meets {
+                    // Not counting, and no crossing inside the face to start it.
+                    continue;
+                }
+                self.crossings.clear();
+                plane.zeros((0.0, end), &mut self.crossings);
+                self.crossings.sort_unstable_by(f64::total_cmp);
+                self.crossings.push(end);
+                if !meets {
+                    // This piece of its way never comes near the face: no crossing
+                    // inside it, so it counts until it first leaves the plane's far side.
+                    self.counting.push((0.0, self.crossings[0]));
                 } else {
-                    self.crossings.clear();
-                    plane.zeros((0.0, end), &mut self.crossings);
-                    self.crossings.sort_unstable_by(f64::total_cmp);
-                    self.crossings.push(end);
                     let mut from = 0.0;
                     for c in 0..self.crossings.len() {
                         let z = self.crossings[c];
@@ -273,7 +275,7 @@ fn foot_region(
             }
         }
     }
-    if twice_area.abs() > 1e-9 * span && twice_area != 0.0 {
+    if twice_area.abs() > 1e-9 * span {
         for i in 0..k {
             let e = flat[(i + 1) % k] - flat[i];
             if let Some(out) = (e.cross(n) * twice_area.signum()).try_normalize() {
@@ -295,7 +297,7 @@ fn foot_region(
 }
 
 /// Whether triangle `t`'s box comes within `pad` of the box `(lo, hi)`.
-fn sheet_box_meets(t: &[DVec3; 3], (lo, hi): (DVec3, DVec3), pad: f64) -> bool {
+fn triangle_box_meets(t: &[DVec3; 3], (lo, hi): (DVec3, DVec3), pad: f64) -> bool {
     let (tlo, thi) = (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
     (tlo - pad).cmple(hi).all() && (thi + pad).cmpge(lo).all()
 }
