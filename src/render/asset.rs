@@ -278,7 +278,9 @@ pub fn sheet_states(sweep: &JointSweep) -> Vec<SheetState> {
         q: sweep.reference,
         contact: None,
     }];
-    let range = sweep.declared.or(sweep.searched).or(sweep.free);
+    // A continuous joint's `<limit>` values are ignored (J010): it has no limit to show.
+    let declared = sweep.declared.filter(|_| sweep.kind != "continuous");
+    let range = declared.or(sweep.searched).or(sweep.free);
     if let Some([lo, hi]) = range
         && hi > lo
     {
@@ -296,13 +298,13 @@ pub fn sheet_states(sweep: &JointSweep) -> Vec<SheetState> {
             "upper",
             &sweep.first_contact.upper,
             sweep.status.upper,
-            sweep.declared.map(|d| d[1]),
+            declared.map(|d| d[1]),
         ),
         (
             "lower",
             &sweep.first_contact.lower,
             sweep.status.lower,
-            sweep.declared.map(|d| d[0]),
+            declared.map(|d| d[0]),
         ),
     ] {
         if let Some(c) = contact {
@@ -560,4 +562,50 @@ pub fn save_outputs(
         save_normals(rendered, p)?;
     }
     Ok(scale)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::Contact;
+
+    /// A joint that meets something `q` into its upper direction, past a declared
+    /// upper limit of 0 (`declared`), searched one turn either way.
+    fn past_its_limit(kind: &str, q: f64) -> JointSweep {
+        let mut s = JointSweep::blank("j", kind, 0.0, Some([0.0, 0.0]));
+        s.searched = Some([-std::f64::consts::TAU, std::f64::consts::TAU]);
+        s.status.upper = Status::LimitPastContact;
+        s.first_contact.upper = Some(Contact {
+            q,
+            links: ["a".into(), "b".into()],
+            point: [0.0; 3],
+        });
+        s
+    }
+
+    #[test]
+    fn a_continuous_joint_shows_its_turn_and_contact_but_no_limit() {
+        let captions = |s: &JointSweep| -> Vec<String> {
+            sheet_states(s).into_iter().map(|s| s.caption).collect()
+        };
+        // The pendulum's second link: `<limit lower="0" upper="0">` on a continuous
+        // joint, ignored (J010); the sheet showed the reference again as "limit (past)".
+        let turn = captions(&past_its_limit("continuous", 2.778));
+        assert_eq!(
+            turn,
+            [
+                "reference 0.0 deg",
+                "25% -180.0 deg",
+                "50% 0.0 deg",
+                "75% 180.0 deg",
+                "contact upper 159.2 deg",
+            ]
+        );
+        // A revolute joint's declared limit past its contact is shown.
+        let hinge = captions(&past_its_limit("revolute", -0.5));
+        assert!(
+            hinge.contains(&"limit upper 0.0 deg (past)".to_string()),
+            "{hinge:?}"
+        );
+    }
 }

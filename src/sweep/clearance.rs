@@ -9,6 +9,11 @@
 //! edge of the same part moves fast. Only node pairs that could meet within the
 //! travel are opened, so the cost follows the geometry near the pair's closest
 //! approach. Leaf pairs get the exact triangle–triangle distance in f64.
+//!
+//! Two bounds hold for any travel when one part stands still and the other
+//! moves through one joint: a gap along a direction the motion does not cross
+//! ([`Across`]), and, for a turn, a gap between the two parts' ranges of
+//! distance from the axis and height along it ([`Revolve`]).
 
 use super::exact::{BoxFrame, LeafTriangles, triangles_intersect};
 use super::speed::{ChainJoint, point_speed};
@@ -170,6 +175,124 @@ impl Onward {
             (a * (c - 1.0) + b * s).max(0.0)
         }
     }
+}
+
+/// A turn about one fixed line keeps every point at its distance from the
+/// line and its height along it, so two sets whose ranges of those are apart
+/// never meet, however far the turn goes: a knob in its bore, a wheel on its
+/// axle, a pin in its knuckles. Boxes of either mesh are measured in their own
+/// frame against the line there.
+struct Revolve {
+    /// The line (a point, a unit direction) in `a`'s frame and in `b`'s.
+    lines: [(DVec3, DVec3); 2],
+}
+
+impl Revolve {
+    fn new(ab: &DAffine3, motion: [Option<&Motion>; 2]) -> Option<Revolve> {
+        let (mover, in_a) = match motion {
+            [Some(m), None] => (m, true),
+            [None, Some(m)] => (m, false),
+            _ => return None,
+        };
+        let [joint] = mover.chain.as_slice() else {
+            return None;
+        };
+        if !joint.rotational {
+            return None;
+        }
+        let own = (joint.origin, joint.axis.try_normalize()?);
+        // `ab` carries `b`'s frame into `a`'s.
+        let other = match in_a {
+            true => ab.inverse(),
+            false => *ab,
+        };
+        let carried = (
+            other.transform_point3(own.0),
+            other.transform_vector3(own.1).try_normalize()?,
+        );
+        Some(Revolve {
+            lines: match in_a {
+                true => [own, carried],
+                false => [carried, own],
+            },
+        })
+    }
+
+    /// The ranges of distance from the line and height along it of the points
+    /// of box `bx` (a ball round it bounds the distance, its projection the height).
+    fn ranges((o, u): (DVec3, DVec3), bx: &Aabb) -> [[f64; 2]; 2] {
+        let (lo, hi) = (bx.mins.as_dvec3(), bx.maxs.as_dvec3());
+        let (c, half) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
+        let w = c - o;
+        let z = w.dot(u);
+        let along = half.dot(u.abs());
+        let rho = (w - u * z).length();
+        let r = half.length();
+        [[(rho - r).max(0.0), rho + r], [z - along, z + along]]
+    }
+
+    /// The same for triangle `t`, exactly: the distance is convex, so largest
+    /// at a corner and smallest where the triangle laid flat along the line
+    /// comes nearest to it.
+    fn triangle_ranges((o, u): (DVec3, DVec3), t: &[DVec3; 3]) -> [[f64; 2]; 2] {
+        let z = t.map(|c| (c - o).dot(u));
+        let flat: [DVec3; 3] = std::array::from_fn(|k| t[k] - o - u * z[k]);
+        let far = flat.iter().map(|f| f.length()).fold(0.0, f64::max);
+        let near = flat_distance(&flat, u);
+        [
+            [near, far],
+            [
+                z.iter().copied().fold(f64::INFINITY, f64::min),
+                z.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            ],
+        ]
+    }
+
+    /// Whether boxes `ba` (of `a`) and `bb` (of `b`) stay more than `slack`
+    /// apart through any turn.
+    fn apart(&self, ba: &Aabb, bb: &Aabb, slack: f64) -> bool {
+        ranges_apart(
+            Self::ranges(self.lines[0], ba),
+            Self::ranges(self.lines[1], bb),
+            slack,
+        )
+    }
+
+    /// The same for two triangles, both in `a`'s frame.
+    fn triangles_apart(&self, ta: &[DVec3; 3], tb: &[DVec3; 3], slack: f64) -> bool {
+        let line = self.lines[0];
+        ranges_apart(
+            Self::triangle_ranges(line, ta),
+            Self::triangle_ranges(line, tb),
+            slack,
+        )
+    }
+}
+
+/// Two points are at least as far apart as the hypotenuse of the gaps between
+/// their distances from a line and between their heights along it.
+fn ranges_apart([ra, za]: [[f64; 2]; 2], [rb, zb]: [[f64; 2]; 2], slack: f64) -> bool {
+    let gap = |x: [f64; 2], y: [f64; 2]| (x[0] - y[1]).max(y[0] - x[1]).max(0.0);
+    gap(ra, rb).hypot(gap(za, zb)) > slack
+}
+
+/// Distance from the origin to triangle `f`, which lies in the plane through
+/// the origin normal to unit `u`.
+fn flat_distance(f: &[DVec3; 3], u: DVec3) -> f64 {
+    // Inside: the origin is on the same side of every edge (or the triangle
+    // is degenerate, and its edges decide).
+    let sides = [0, 1, 2].map(|k| u.dot(f[k].cross(f[(k + 1) % 3])));
+    if sides.iter().all(|&s| s > 0.0) || sides.iter().all(|&s| s < 0.0) {
+        return 0.0;
+    }
+    (0..3)
+        .map(|k| {
+            let (p, q) = (f[k], f[(k + 1) % 3]);
+            let e = q - p;
+            let s = (-p.dot(e) / e.length_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+            (p + e * s).length()
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 impl Across {
@@ -343,11 +466,19 @@ pub fn meshes_apart(
         travel * (speed(motion[0], ba) + speed(motion[1], bb))
     };
     let across = Across::new(&ab, motion, onward.map(|sign| (sign, travel)));
+    let revolve = Revolve::new(&ab, motion);
     let mut leaves = LeafTriangles::new(a, b, ab);
     let near = a.bvh().leaf_pairs(b.bvh(), |na, nb| {
         let (ba, bb) = (na.aabb(), nb.aabb());
         let gap = b_in_a.box_gap(&ba, &bb).max(a_in_b.box_gap(&bb, &ba)) - slack;
         let d = reach(&ba, &bb);
+        if (gap as f64) < d
+            && revolve
+                .as_ref()
+                .is_some_and(|r| r.apart(&ba, &bb, slack as f64))
+        {
+            return false;
+        }
         // A large triangle's box meets much of a dense mesh; its plane keeps
         // only the band within reach (as in `meshes_intersect`).
         let (sa, sb) = (ba.extents().length_squared(), bb.extents().length_squared());
@@ -370,6 +501,9 @@ pub fn meshes_apart(
         let box_gap = (la - hb).max(lb - ha).max(DVec3::ZERO).length();
         if box_gap < d
             && !triangles_apart(&ta, &tb, d)
+            && revolve
+                .as_ref()
+                .is_none_or(|r| !r.triangles_apart(&ta, &tb, slack as f64))
             && across
                 .as_ref()
                 .is_none_or(|x| !x.triangles_apart(&ta, &tb, d))
@@ -714,7 +848,8 @@ mod tests {
         let at = DAffine3::from_translation(DVec3::new(0.2, 0.0, 0.0));
         let hinge = |arm: f64| one_joint(DVec3::new(arm, 0.0, 0.0), DVec3::Z, true, 1.0);
         // About its own axis the pin's corners move at 0.1·√2 per radian: 0.05
-        // of clearance lasts 0.35 rad. Hinged 10 away, the same gap lasts 5 mrad.
+        // of clearance lasts 0.35 rad. Hinged 10 away (beside the plate, so that
+        // the turn carries the pin into it), the same gap lasts 5 mrad.
         let own = hinge(0.0);
         assert!(meshes_apart(
             &pin,
@@ -725,7 +860,7 @@ mod tests {
             [Some(&own), None],
             None
         ));
-        let far = hinge(-10.0);
+        let far = one_joint(DVec3::new(0.0, -10.0, 0.0), DVec3::Z, true, 1.0);
         assert!(!meshes_apart(
             &pin,
             &DAffine3::IDENTITY,
@@ -744,5 +879,44 @@ mod tests {
             [Some(&far), None],
             None
         ));
+    }
+
+    /// A square pin 0.2 wide turning about its own axis (its corners 0.141 from
+    /// it) beside a wall: a wall 0.15 from the axis is never reached, however far
+    /// it turns, though the speed bound alone would let it go only 0.06 rad; one
+    /// 0.13 away is clear of the pin's faces but a corner comes round to it
+    /// after 0.38 rad.
+    #[test]
+    fn a_pin_clears_a_wall_beyond_its_corners_circle_for_any_turn_and_no_other() {
+        let pin = mesh(glam::Vec3::new(0.2, 0.2, 1.0));
+        let wall = mesh(glam::Vec3::new(0.1, 2.0, 2.0));
+        let own = one_joint(DVec3::ZERO, DVec3::Z, true, 1.0);
+        let wall_at = |x: f64| DAffine3::from_translation(DVec3::new(x + 0.05, 0.0, 0.0));
+        let apart = |x: f64, travel: f64| {
+            meshes_apart(
+                &pin,
+                &DAffine3::IDENTITY,
+                &wall,
+                &wall_at(x),
+                travel,
+                [Some(&own), None],
+                None,
+            )
+        };
+        assert!(apart(0.15, std::f64::consts::TAU));
+        assert!(apart(0.15, 100.0));
+        // The same with the wall as the mover's partner the other way round.
+        assert!(meshes_apart(
+            &wall,
+            &wall_at(0.15),
+            &pin,
+            &DAffine3::IDENTITY,
+            100.0,
+            [None, Some(&own)],
+            None
+        ));
+        // The corner at -45° reaches x = 0.13 after 45° - acos(0.13 / 0.1414) = 0.38 rad.
+        assert!(!apart(0.13, 0.4));
+        assert!(apart(0.13, 0.2));
     }
 }
