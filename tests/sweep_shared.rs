@@ -462,6 +462,19 @@ fn hand_checked_expectations_on_shared_assets() {
         );
         assert_ne!(s.status.upper, Status::NotSwept);
     }
+    // The second link swings round into the first; its `<limit lower="0"
+    // upper="0">` is ignored (J010), so the message names the turn, not a limit 0.
+    let c001: Vec<&str> = pendulum
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == "C001")
+        .map(|d| d.message.as_str())
+        .collect();
+    assert_eq!(c001.len(), 2, "{c001:?}");
+    for m in c001 {
+        assert!(m.contains("full turn passes through geometry"), "{m}");
+        assert!(!m.contains("limit 0"), "{m}");
+    }
 }
 
 /// PR2 with MoveIt's adjacent pairs left out (`--skip-adjacent`), checked against

@@ -243,12 +243,14 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
             lower: super::Penetration::default(),
         };
         let depths = s.penetration.as_ref().unwrap_or(&flat);
+        // A continuous joint's `<limit>` values are ignored (J010): it turns all the way.
+        let limits = s.declared.filter(|_| s.kind != "continuous");
         for (dir, status, contact, declared, class, depth, blocker) in [
             (
                 "upper",
                 s.status.upper,
                 &s.first_contact.upper,
-                s.declared.map(|d| d[1]),
+                limits.map(|d| d[1]),
                 classes.upper,
                 &depths.upper,
                 &s.blocked_by.upper,
@@ -257,7 +259,7 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                 "lower",
                 s.status.lower,
                 &s.first_contact.lower,
-                s.declared.map(|d| d[0]),
+                limits.map(|d| d[0]),
                 classes.lower,
                 &depths.lower,
                 &s.blocked_by.lower,
@@ -298,7 +300,8 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                         "joint `{}`: {declared_text} passes through geometry; `{}` first touches `{}` at q = {:.6} (point {:.4} {:.4} {:.4}){}{opens}",
                         s.joint, c.links[0], c.links[1], c.q, c.point[0], c.point[1], c.point[2],
                         if s.penetration.is_some() {
-                            format!(", {:.3e} deep at most before the limit", depth.max_depth)
+                            let before = if limits.is_some() { "before the limit" } else { "within the turn" };
+                            format!(", {:.3e} deep at most {before}", depth.max_depth)
                         } else {
                             String::new()
                         }
