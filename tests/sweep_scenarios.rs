@@ -268,14 +268,52 @@ fn every_analytic_scenario_matches_its_truth_at_a_tolerance_of_1e_5_diagonal() {
 /// samples (C010) while a part resting on another, its pair a hair apart, was proven
 /// clear only as far as the gap at its fastest point's speed. A certificate for the way
 /// the sweep goes (a door opening away from the frame it rests on) covers them now. The
-/// hinge pin still gives up (C010, "not swept"): the pin's vertices, deeper than at rest
-/// by more than so small a tolerance as the faceted pin turns, are watched at every
-/// sample, and nothing certifies an overlap that stays put.
+/// hinge pin still gives up (C010, "not swept"): its pin's vertices lie on the knuckles'
+/// faces, and the certificate for vertex depths ([`articheck::sweep::held`]) keeps a margin
+/// for the f32 rounding of the meshes as large as so small a tolerance.
 #[test]
 fn every_analytic_scenario_but_the_hinge_pin_matches_its_truth_at_a_tolerance_of_1e_6_diagonal() {
     kind_matches("defaults", 15, (None, Some(1e-6), false), |p| {
         !p.starts_with("hinge_pin")
     });
+}
+
+/// The bundled hinge pin's pin overlaps its knuckles and turns in them: a rest pair
+/// measured by vertex depth, whose vertices were measured at every sample (27,606
+/// samples at 1e-5 of the diagonal, 55,173 at 5e-6: the cost grew with 1/tolerance).
+/// Certified vertex by vertex along the turn, it needs a few hundred at each, so a
+/// sample limit of 3,000 is enough for its whole range and its contact with the stop.
+#[test]
+fn the_hinge_pin_costs_what_its_certificates_fail_not_one_over_the_tolerance() {
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/hinge_pin/hinge_pin.urdf");
+    let truth: Value = serde_json::from_str(
+        &std::fs::read_to_string(urdf.parent().unwrap().join("truth.json")).unwrap(),
+    )
+    .unwrap();
+    let upper = truth["joints"]["door_hinge"]["first_contact"]["upper"]
+        .as_f64()
+        .unwrap();
+    for fraction in [1e-5, 5e-6] {
+        let tolerance = fraction * truth["diagonal"].as_f64().unwrap();
+        let options = CheckOptions {
+            sweep: Some(SweepOptions {
+                tolerance: Some(tolerance),
+                max_samples: 3_000,
+                ..SweepOptions::default()
+            }),
+            ..Default::default()
+        };
+        let report = check_file(&urdf, &options);
+        let s = &report.sweep.as_ref().unwrap().sweeps[0];
+        assert_eq!(
+            status_name(s.status.upper),
+            "free-past-limit",
+            "{fraction}: {s:?}"
+        );
+        let q = s.first_contact.upper.as_ref().unwrap().q;
+        assert!((q - upper).abs() < 1e-6, "{fraction}: {q} against {upper}");
+        assert!(s.samples < 3_000, "{fraction}: {} samples", s.samples);
+    }
 }
 
 /// Proving the stretches between samples (`--certify`) changes no verdict of

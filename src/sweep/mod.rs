@@ -13,6 +13,7 @@ pub mod calibrate;
 pub mod clearance;
 pub mod depth;
 pub mod exact;
+pub mod held;
 pub mod inside;
 pub mod limit_continuous;
 pub mod material;
@@ -2100,8 +2101,9 @@ impl JointContext<'_> {
             ProbeKind::Surfaces { a, b, .. } => {
                 self.surfaces_clear((a, b), target, motions, (bounds.per_unit, bounds.onward))
             }
-            // Depth probes watch an overlap: never certified.
-            ProbeKind::Depth { .. } => 0.0,
+            ProbeKind::Depth { a, b, rest, mover } => {
+                self.depth_travel((a, b, rest, mover), target, motions, bounds)
+            }
             // No point can cross a band deeper than the reach before the bands
             // come that close.
             ProbeKind::Sheet { sheet } => self.sheet_travel(sheet, target, motions, bounds),
@@ -2128,6 +2130,29 @@ impl JointContext<'_> {
             wait,
             due: sample + wait,
         }
+    }
+
+    /// `target`, when no vertex of vertex-depth rest pair `rest` (links `a`, `b`)
+    /// can get deeper than its limit over that much travel onward, else 0: only
+    /// when one link of the two moves, through the swept joint alone, the search
+    /// going one way, and once the pair has been measured ([`World::depth_holds`]).
+    fn depth_travel(
+        &self,
+        (a, b, rest, mover): (usize, usize, usize, Option<usize>),
+        target: f64,
+        motions: &HashMap<usize, Motion>,
+        bounds: Bounds,
+    ) -> f64 {
+        let (Some(m), Some(dir)) = (mover, bounds.onward) else {
+            return 0.0;
+        };
+        let (Some(motion), Some(memo)) = (motions.get(&m), self.memos.get(&rest)) else {
+            return 0.0;
+        };
+        let held =
+            self.world
+                .depth_holds((a, b), rest::DEPTH_SAMPLES, memo, (m, motion, dir), target);
+        if held { target } else { 0.0 }
     }
 
     /// Joint travel (at least `target`, or 0) over which copies `a` and `b`,

@@ -109,6 +109,13 @@ impl DepthMemo {
         (d <= limit).then_some(limit - d)
     }
 
+    /// How far vertex `i`, now at `local`, can still move without exceeding its
+    /// limit, as last measured; `None` when it was not, or had no room.
+    fn room_now(&self, i: usize, local: Vec3) -> Option<f32> {
+        let (at, room) = self.headroom.get(i).copied().flatten()?;
+        Some(room - at.distance(local) - Self::ROUNDING)
+    }
+
     fn keep(&mut self, i: usize, local: Vec3, room: f32) {
         if self.headroom.len() <= i {
             self.headroom.resize(i + 1, None);
@@ -743,6 +750,101 @@ impl World {
         let y = depths_in(self, a, b);
         self.pair_tests += 1;
         x.is_some() || y.is_some()
+    }
+
+    /// Whether no sampled vertex of rest pair `a`–`b` (the vertices
+    /// [`World::each_vertex_depth`] measures, in its order, their limits and
+    /// rooms in `memo`) gets deeper than its limit while `mover`, the one of the
+    /// two that moves, goes on from the last poses for `travel` of its one joint
+    /// `motion` the way `dir` ([`super::held`]).
+    pub fn depth_holds(
+        &self,
+        (a, b): (usize, usize),
+        samples: usize,
+        memo: &DepthMemo,
+        (mover, motion, dir): (usize, &super::clearance::Motion, f64),
+        travel: f64,
+    ) -> bool {
+        // A follower's turn can have either sign: only the swept joint's own motion.
+        let [joint] = motion.chain.as_slice() else {
+            return false;
+        };
+        if joint.gain != 1.0 {
+            return false;
+        }
+        let Some(axis) = joint.axis.try_normalize() else {
+            return false;
+        };
+        let (Some(pa), Some(pb)) = (self.poses64[a], self.poses64[b]) else {
+            return false;
+        };
+        let pose = |l: usize| if l == a { pa } else { pb };
+        let way = dir.signum() * joint.gain;
+        let end = travel * joint.gain * if joint.rotational { 1.0 } else { motion.unit };
+        let stretch = super::wave::Stretch::new(end);
+        let rounding = f64::from(DepthMemo::ROUNDING);
+        let mut index = 0;
+        let mut held_in = |outer: usize, inner: usize| -> bool {
+            let (Some(so), Some(si)) = (&self.shapes[outer], &self.shapes[inner]) else {
+                return true;
+            };
+            if !so.closed {
+                return true;
+            }
+            let Some(mesh) = so.shape.as_trimesh() else {
+                return true;
+            };
+            let (po, pi) = (pose(outer), pose(inner));
+            let inner_to_outer = po.inverse() * pi;
+            // The motion seen from `outer`: the mover's own turn or slide, carried into
+            // the still part's frame, or the reverse in the mover's.
+            let (line, sign) = match inner == mover {
+                true => (
+                    (
+                        inner_to_outer.transform_point3(joint.origin),
+                        inner_to_outer.transform_vector3(axis),
+                    ),
+                    way,
+                ),
+                false => ((joint.origin, axis), -way),
+            };
+            let stride = si.vertices.len().div_ceil(samples.max(1)).max(1);
+            for v in si.vertices.iter().step_by(stride) {
+                let i = index;
+                index += 1;
+                let Some(limit) = memo.limits.get(i) else {
+                    continue;
+                };
+                let x = inner_to_outer.transform_point3(v.as_dvec3());
+                let track = match joint.rotational {
+                    true => super::wave::Track::turn(x, line.1 * sign.signum(), line.0),
+                    false => super::wave::Track::slide(x, line.1 * sign.signum()),
+                };
+                let limit = f64::from(*limit);
+                use super::held::{held_by_a_face, moves_within, stays_out};
+                let room = memo.room_now(i, x.as_vec3()).map(f64::from);
+                if room.is_some_and(|r| moves_within(&track, &stretch, r, rounding)) {
+                    continue;
+                }
+                // Measured again where it is: the last measure may be far behind.
+                let local = x.as_vec3();
+                let d = f64::from((mesh.project_local_point(local, false).point - local).length());
+                let out = !super::inside::winds_around(mesh, local);
+                let room = limit + if out { d } else { -d } - rounding;
+                if moves_within(&track, &stretch, room, rounding) {
+                    continue;
+                }
+                if out && stays_out(mesh, &track, &stretch, rounding) {
+                    continue;
+                }
+                if !held_by_a_face(mesh, &track, &stretch, limit, rounding) {
+                    return false;
+                }
+            }
+            true
+        };
+        // The order of `each_vertex_depth`: `a`'s vertices in `b`, then `b`'s in `a`.
+        held_in(b, a) && held_in(a, b)
     }
 
     /// How far `p` lies outside `link` posed at `frame` (both in world units):
