@@ -90,8 +90,9 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10);
     // The slowest shared assets: the box's flaps rest on each other, PR2 has
-    // many rest overlaps and long chains; each with and without the proof
-    // between samples (`--certify`).
+    // many rest overlaps and long chains, HyQ's hips overlap its trunk (rest
+    // pairs measured by vertex depth); some also with the proof between
+    // samples (`--certify`).
     let assets = [
         (
             "refrigerator_12036",
@@ -107,6 +108,11 @@ fn bench(c: &mut Criterion) {
             "pr2",
             "example-robot-data/pr2/example-robot-data/robots/pr2_description/urdf/pr2.urdf",
             true,
+        ),
+        (
+            "hyq",
+            "example-robot-data/hyq/example-robot-data/robots/hyq_description/robots/hyq_no_sensors.urdf",
+            false,
         ),
     ];
     for (name, path, also_certified) in assets {
