@@ -278,8 +278,7 @@ pub fn sheet_states(sweep: &JointSweep) -> Vec<SheetState> {
         q: sweep.reference,
         contact: None,
     }];
-    // A continuous joint's `<limit>` values are ignored (J010): it has no limit to show.
-    let declared = sweep.declared.filter(|_| sweep.kind != "continuous");
+    let declared = sweep.limits();
     let range = declared.or(sweep.searched).or(sweep.free);
     if let Some([lo, hi]) = range
         && hi > lo

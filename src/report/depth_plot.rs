@@ -41,7 +41,7 @@ pub fn depth_svg(js: &JointSweep) -> Option<String> {
         searched,
         [0.0, depth_max],
     );
-    if let Some([lo, hi]) = js.declared {
+    if let Some([lo, hi]) = js.limits() {
         for q in [lo, hi] {
             plot.vline("limit", q, "#333");
         }
@@ -107,6 +107,13 @@ mod tests {
         assert_eq!(svg.matches("class=\"limit\"").count(), 2);
         assert!(svg.contains("class=\"graze\""));
         assert!(svg.ends_with("</svg>"));
+        // A continuous joint's `<limit>` values are ignored (J010): no limit lines.
+        let mut turn = sweep(vec![[0.5, 0.0], [1.0, 0.02]]);
+        turn.kind = "continuous".into();
+        assert_eq!(
+            depth_svg(&turn).unwrap().matches("class=\"limit\"").count(),
+            0
+        );
     }
 
     #[test]

@@ -26,12 +26,10 @@ pub struct LimitEdit {
 pub fn plan(report: &SweepReport, margin: Option<f64>) -> Vec<LimitEdit> {
     let mut edits = Vec::new();
     for s in &report.sweeps {
-        let (Some(declared), Some(free)) = (s.declared, s.free) else {
+        // URDF ignores continuous joints' bounds: nothing to narrow.
+        let (Some(declared), Some(free)) = (s.limits(), s.free) else {
             continue;
         };
-        if s.kind == "continuous" {
-            continue; // URDF ignores continuous joints' bounds
-        }
         let m = margin.unwrap_or(2.0 * s.tolerance_q);
         let class = |up: bool| {
             s.contact_class

@@ -472,16 +472,10 @@ pub fn meshes_apart(
         let (ba, bb) = (na.aabb(), nb.aabb());
         let gap = b_in_a.box_gap(&ba, &bb).max(a_in_b.box_gap(&bb, &ba)) - slack;
         let d = reach(&ba, &bb);
-        if (gap as f64) < d
-            && revolve
-                .as_ref()
-                .is_some_and(|r| r.apart(&ba, &bb, slack as f64))
-        {
-            return false;
-        }
         // A large triangle's box meets much of a dense mesh; its plane keeps
         // only the band within reach (as in `meshes_intersect`).
         let (sa, sb) = (ba.extents().length_squared(), bb.extents().length_squared());
+        // Cheapest first: the turn's ranges only for what the rest lets through.
         (gap as f64) < d
             && across
                 .as_ref()
@@ -494,6 +488,9 @@ pub fn meshes_apart(
                 .leaf_data()
                 .filter(|_| sb > 4.0 * sa)
                 .is_none_or(|ib| a_in_b.near_plane(&ba, b, ib, slack, d as f32))
+            && revolve
+                .as_ref()
+                .is_none_or(|r| !r.apart(&ba, &bb, slack as f64))
     });
     for (ia, ib) in near {
         let ((ta, la, ha), (tb, lb, hb)) = leaves.get(ia, ib);
@@ -501,12 +498,12 @@ pub fn meshes_apart(
         let box_gap = (la - hb).max(lb - ha).max(DVec3::ZERO).length();
         if box_gap < d
             && !triangles_apart(&ta, &tb, d)
-            && revolve
-                .as_ref()
-                .is_none_or(|r| !r.triangles_apart(&ta, &tb, slack as f64))
             && across
                 .as_ref()
                 .is_none_or(|x| !x.triangles_apart(&ta, &tb, d))
+            && revolve
+                .as_ref()
+                .is_none_or(|r| !r.triangles_apart(&ta, &tb, slack as f64))
         {
             return false;
         }

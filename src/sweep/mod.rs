@@ -199,6 +199,12 @@ const UPPER: usize = 1;
 const LOWER: usize = 0;
 
 impl JointSweep {
+    /// The declared limits that hold: none for a continuous joint, whose
+    /// `<limit>` values are ignored (J010).
+    pub fn limits(&self) -> Option<[f64; 2]> {
+        self.declared.filter(|_| self.kind != "continuous")
+    }
+
     /// This sweep of the upper direction with the lower direction of `lower`, a
     /// sweep of the same joint: samples, pair tests and time add up.
     fn with_lower_of(mut self, lower: JointSweep) -> JointSweep {

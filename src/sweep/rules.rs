@@ -243,8 +243,7 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
             lower: super::Penetration::default(),
         };
         let depths = s.penetration.as_ref().unwrap_or(&flat);
-        // A continuous joint's `<limit>` values are ignored (J010): it turns all the way.
-        let limits = s.declared.filter(|_| s.kind != "continuous");
+        let limits = s.limits();
         for (dir, status, contact, declared, class, depth, blocker) in [
             (
                 "upper",
