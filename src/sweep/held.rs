@@ -3,23 +3,28 @@
 //! closed form, so that such a pair (a hip turning on its trunk, a pin in its
 //! knuckles, a drawer along its rails) need not be measured at every sample.
 //!
-//! A vertex's depth is its distance to the other mesh's surface while inside
-//! it, 0 outside; so it is at most its distance to any one face. Two ways to
-//! show it stays within its limit over the stretch:
+//! The probe counts a vertex that is deeper than its limit (its depth at
+//! rest plus the tolerance) and has left its own part's rest volume by more
+//! than the tolerance ([`super::JointContext`]'s `depth_grew`). A vertex's
+//! depth is its distance to the other mesh's surface while inside it, 0
+//! outside. Along the stretch, a vertex cannot count when
 //!
-//! * **It moves less than its room.** Depth changes no faster than the point
-//!   moves, so a vertex measured `room` short of its limit
-//!   ([`super::world::DepthMemo`]) is within it while its way is shorter.
-//! * **It stays over one face, near its plane.** While the foot of the point
-//!   on a face's plane lies inside the face, its distance to that face is its
-//!   distance to the plane. Both are linear in the point, so along the turn or
-//!   slide they are [`Wave`]s with exact extremes: a vertex turning flush along
-//!   a face (a knob's rim on its panel, a hip's side on its trunk) keeps its
-//!   distance to it however fast it goes, until its foot reaches the face's edge.
+//! * **it moves less than its room**: depth changes no faster than the point
+//!   moves, so a vertex `room` short of its limit is within it while its way
+//!   is shorter;
+//! * **it stays out**: outside the other mesh, it comes within rounding of no
+//!   face of it, so it cannot get in;
+//! * **it stays near one face**, of the other mesh within its limit, or of its
+//!   own part's rest surface within the tolerance (a vertex of a faceted pin
+//!   turning in its bore goes deeper as it turns, yet stays on the pin's rest
+//!   surface). Its distance to a face is at most its distance to the face's
+//!   plane plus how far its foot gets past the face's edges, scaled through
+//!   the face's sharpest corner. Both are linear in the point, so along the
+//!   turn or slide they are [`Wave`]s with exact extremes: a vertex turning
+//!   flush along a face (a hip's side on its trunk) keeps its distance to it
+//!   however fast it goes, until its foot leaves the face.
 //!
-//! The probe also asks that the vertex has left its own part's rest volume;
-//! this leaves that out, so it errs only towards "not held": the sweep then
-//! samples.
+//! Each way errs only towards "cannot tell": the sweep then samples.
 
 use super::wave::{Stretch, Track};
 use glam::DVec3;
@@ -34,9 +39,9 @@ pub fn moves_within(track: &Track, stretch: &Stretch, room: f64, rounding: f64) 
 }
 
 /// Whether some face of `mesh` (in its frame) keeps a point going on along
-/// `track` for `stretch` within `limit` of its plane, with its foot inside the
-/// face, all the way: its depth in `mesh` is then at most `limit`. `rounding`
-/// widens every margin by the f32 rounding of the mesh.
+/// `track` for `stretch` within `limit` of it all the way ([`keeps_over`]): its
+/// depth in `mesh`, and how far outside `mesh` it is, are then at most `limit`.
+/// `rounding` widens every margin by the f32 rounding of the mesh.
 pub fn held_by_a_face(
     mesh: &TriMesh,
     track: &Track,
@@ -115,21 +120,40 @@ fn edges_out(t: &[DVec3; 3], n: DVec3) -> impl Iterator<Item = (DVec3, f64)> + '
     })
 }
 
-/// Whether the point stays within `limit` of face `t`'s plane with its foot
-/// at least `rounding` inside the face, all along the stretch.
+/// Whether the point stays within `limit` of face `t` all along the stretch:
+/// its distance to the face's plane, plus how far its foot gets past the face's
+/// edges (a vertex of the mesh itself sits on them), scaled through the face's
+/// sharpest corner (past two edges at once the foot is at most
+/// `max(e) / sin(α/2)` from that corner). `rounding` widens the margin.
 fn keeps_over(t: &[DVec3; 3], track: &Track, stretch: &Stretch, limit: f64, rounding: f64) -> bool {
     let Some(n) = (t[1] - t[0]).cross(t[2] - t[0]).try_normalize() else {
         return false;
     };
     let plane = track.wave(n, n.dot(t[0]));
-    if plane.max_on(stretch) >= limit || plane.min_on(stretch) <= -limit {
+    let off = plane.max_on(stretch).max(-plane.min_on(stretch));
+    if off >= limit {
         return false;
     }
     let edges: Vec<(DVec3, f64)> = edges_out(t, n).collect();
-    edges.len() == 3
-        && edges
-            .iter()
-            .all(|&(out, h)| track.wave(out, h).max_on(stretch) < -rounding)
+    if edges.len() < 3 {
+        return false;
+    }
+    let past = edges
+        .iter()
+        .map(|&(out, h)| track.wave(out, h).max_on(stretch))
+        .fold(f64::NEG_INFINITY, f64::max);
+    // Inside the face all along: its distance to the face is to the plane.
+    if past < -rounding {
+        return true;
+    }
+    let sharpest = (0..3)
+        .map(|k| {
+            let (u, v) = (t[(k + 1) % 3] - t[k], t[(k + 2) % 3] - t[k]);
+            u.angle_between(v)
+        })
+        .fold(f64::INFINITY, f64::min);
+    let half = (0.5 * sharpest).sin();
+    half > 0.0 && off + (past.max(0.0) + rounding) / half < limit
 }
 
 #[cfg(test)]

@@ -2143,7 +2143,7 @@ impl JointContext<'_> {
     /// when one link of the two moves, through the swept joint alone, the search
     /// going one way, and once the pair has been measured ([`World::depth_holds`]).
     fn depth_travel(
-        &self,
+        &mut self,
         (a, b, rest, mover): (usize, usize, usize, Option<usize>),
         target: f64,
         motions: &HashMap<usize, Motion>,
@@ -2152,12 +2152,24 @@ impl JointContext<'_> {
         let (Some(m), Some(dir)) = (mover, bounds.onward) else {
             return 0.0;
         };
-        let (Some(motion), Some(memo)) = (motions.get(&m), self.memos.get(&rest)) else {
+        let (Some(motion), Some(memo), Some(rest_m)) = (
+            motions.get(&m),
+            self.memos.get_mut(&rest),
+            self.reference_poses[m],
+        ) else {
             return 0.0;
         };
-        let held =
-            self.world
-                .depth_holds((a, b), rest::DEPTH_SAMPLES, memo, (m, motion, dir), target);
+        let scale = self.world.scale;
+        let rest_m = DAffine3::from_mat3_translation(rest_m.matrix3, rest_m.translation * scale);
+        let held = self.world.depth_holds(
+            (a, b),
+            rest::DEPTH_SAMPLES,
+            memo,
+            (m, motion, dir),
+            &rest_m,
+            self.tol_w as f64,
+            target,
+        );
         if held { target } else { 0.0 }
     }
 

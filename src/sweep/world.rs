@@ -754,15 +754,21 @@ impl World {
 
     /// Whether no sampled vertex of rest pair `a`–`b` (the vertices
     /// [`World::each_vertex_depth`] measures, in its order, their limits and
-    /// rooms in `memo`) gets deeper than its limit while `mover`, the one of the
-    /// two that moves, goes on from the last poses for `travel` of its one joint
-    /// `motion` the way `dir` ([`super::held`]).
+    /// rooms in `memo`) can count while `mover`, the one of the two that moves
+    /// (posed `mover_rest` at the reference), goes on from the last poses for
+    /// `travel` of its one joint `motion` the way `dir` ([`super::held`]): none
+    /// gets deeper than its limit, or stays within `tol` of its own part's rest
+    /// volume as the mover sees it (a vertex of a faceted pin turning in its
+    /// bore goes deeper as it turns, yet stays on the pin's rest surface).
+    #[allow(clippy::too_many_arguments)]
     pub fn depth_holds(
         &self,
         (a, b): (usize, usize),
         samples: usize,
-        memo: &DepthMemo,
+        memo: &mut DepthMemo,
         (mover, motion, dir): (usize, &super::clearance::Motion, f64),
+        mover_rest: &DAffine3,
+        tol: f64,
         travel: f64,
     ) -> bool {
         // A follower's turn can have either sign: only the swept joint's own motion.
@@ -794,8 +800,30 @@ impl World {
             let Some(mesh) = so.shape.as_trimesh() else {
                 return true;
             };
+            let Some(own) = si.shape.as_trimesh() else {
+                return false;
+            };
             let (po, pi) = (pose(outer), pose(inner));
             let inner_to_outer = po.inverse() * pi;
+            // Where the vertex is against its own part at rest, as the probe asks it:
+            // the mover's vertex against the mover's rest pose, going on as it goes;
+            // the still part's vertex carried back by the mover's motion, going the
+            // other way.
+            let (to_own, own_line, own_sign) = match inner == mover {
+                true => (mover_rest.inverse() * pi, (joint.origin, axis), way),
+                false => {
+                    let back = pi.inverse() * *mover_rest;
+                    let now_m = pose(mover);
+                    (
+                        back * now_m.inverse() * pi,
+                        (
+                            back.transform_point3(joint.origin),
+                            back.transform_vector3(axis),
+                        ),
+                        -way,
+                    )
+                }
+            };
             // The motion seen from `outer`: the mover's own turn or slide, carried into
             // the still part's frame, or the reverse in the mover's.
             let (line, sign) = match inner == mover {
@@ -822,22 +850,32 @@ impl World {
                 };
                 let limit = f64::from(*limit);
                 use super::held::{held_by_a_face, moves_within, stays_out};
+                // Cheapest first: the last measure's room, the vertex's own rest
+                // surface, and only then a new measure where it is now.
                 let room = memo.room_now(i, x.as_vec3()).map(f64::from);
                 if room.is_some_and(|r| moves_within(&track, &stretch, r, rounding)) {
                     continue;
                 }
-                // Measured again where it is: the last measure may be far behind.
+                let y = to_own.transform_point3(v.as_dvec3());
+                let own_track = match joint.rotational {
+                    true => super::wave::Track::turn(y, own_line.1 * own_sign.signum(), own_line.0),
+                    false => super::wave::Track::slide(y, own_line.1 * own_sign.signum()),
+                };
+                if held_by_a_face(own, &own_track, &stretch, tol, rounding) {
+                    continue;
+                }
+                // Measured again where it is, as the sweep's own measure would, for
+                // the next certificate and sample too.
                 let local = x.as_vec3();
-                let d = f64::from((mesh.project_local_point(local, false).point - local).length());
+                let d = (mesh.project_local_point(local, false).point - local).length();
                 let out = !super::inside::winds_around(mesh, local);
-                let room = limit + if out { d } else { -d } - rounding;
-                if moves_within(&track, &stretch, room, rounding) {
-                    continue;
-                }
-                if out && stays_out(mesh, &track, &stretch, rounding) {
-                    continue;
-                }
-                if !held_by_a_face(mesh, &track, &stretch, limit, rounding) {
+                let (depth, gap) = if out { (0.0, d) } else { (d, 0.0) };
+                memo.remember(i, local, depth, gap);
+                let room = limit + f64::from(gap - depth) - rounding;
+                let held = moves_within(&track, &stretch, room, rounding)
+                    || (out && stays_out(mesh, &track, &stretch, rounding))
+                    || held_by_a_face(mesh, &track, &stretch, limit, rounding);
+                if !held {
                     return false;
                 }
             }
