@@ -316,6 +316,34 @@ fn the_hinge_pin_costs_what_its_certificates_fail_not_one_over_the_tolerance() {
     }
 }
 
+/// The generated arm's six pins overlap their parents and turn in them: their
+/// vertices go deeper as the faceted pins turn, yet stay on the pins' own rest
+/// surfaces, so they never count. Certified so, each direction needs under
+/// 1,000 samples; measured at every sample it took about 3,100, and a limit of
+/// 2,000 left every joint not swept.
+#[test]
+fn the_generated_arm_s_pins_are_certified_by_their_own_rest_surfaces() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = articheck::scenario::generate("arm", dir.path(), 0)
+        .unwrap()
+        .remove(0);
+    let options = CheckOptions {
+        sweep: Some(SweepOptions {
+            max_samples: 2_000,
+            ..SweepOptions::default()
+        }),
+        ..Default::default()
+    };
+    let report = check_file(&urdf, &options);
+    let sweeps = &report.sweep.as_ref().unwrap().sweeps;
+    assert_eq!(sweeps.len(), 6);
+    for s in sweeps {
+        for status in [s.status.upper, s.status.lower] {
+            assert_ne!(status_name(status), "not-swept", "{s:?}");
+        }
+    }
+}
+
 /// Proving the stretches between samples (`--certify`) changes no verdict of
 /// the analytic scenarios or of the open-shell family: none of their contacts
 /// hides between samples, and the proof finds none that is not there.

@@ -190,6 +190,14 @@ mod tests {
                 || held_by_a_face(&mesh, track, &stretch, limit, 1e-9)
         };
         assert!(held(&flush, to_diagonal - 1e-3, 0.0101, None));
+        // A point whose foot runs along the square's outer edge (a mesh's own
+        // vertex sits on its faces' edges): held, its foot never past the edge.
+        let along = Track::slide(DVec3::new(0.5, -1.0, -0.01), DVec3::X);
+        assert!(held(&along, 0.2, 0.0101, None));
+        // Past that edge by 0.001: 0.01 + 0.001 / sin(22.5°) = 0.0126 from the face.
+        let beyond = Track::slide(DVec3::new(0.5, -1.001, -0.01), DVec3::X);
+        assert!(held(&beyond, 0.2, 0.0127, None));
+        assert!(!held(&beyond, 0.2, 0.0125, None));
         assert!(!held(&flush, to_diagonal + 1e-3, 0.0101, None));
         // Deeper than its limit all along: not held.
         assert!(!held(&flush, 0.1, 0.0099, None));
