@@ -9,7 +9,7 @@
 use super::topology;
 use crate::model::Asset;
 use crate::model::Kinematics;
-use glam::{DAffine3, Vec3};
+use glam::{DAffine3, DVec3, Vec3};
 use rapier3d::geometry::{
     ActiveCollisionTypes, ColliderBuilder, ColliderHandle, ColliderSet, SharedShape, TriMesh,
     TriMeshFlags,
@@ -800,41 +800,48 @@ impl World {
             let Some(mesh) = so.shape.as_trimesh() else {
                 return true;
             };
-            let Some(own) = si.shape.as_trimesh() else {
+            let Some(own_mesh) = si.shape.as_trimesh() else {
                 return false;
             };
             let (po, pi) = (pose(outer), pose(inner));
             let inner_to_outer = po.inverse() * pi;
-            // Where the vertex is against its own part at rest, as the probe asks it:
-            // the mover's vertex against the mover's rest pose, going on as it goes;
-            // the still part's vertex carried back by the mover's motion, going the
-            // other way.
-            let (to_own, own_line, own_sign) = match inner == mover {
-                true => (mover_rest.inverse() * pi, (joint.origin, axis), way),
+            // How the vertex goes on, seen from `outer` (the mover's own turn or slide
+            // carried into the still part's frame, or the reverse in the mover's), and
+            // against its own part at rest, as the probe asks it (the mover's vertex
+            // against the mover's rest pose, going on as it goes; the still part's
+            // vertex carried back by the mover's motion, going the other way). Each
+            // as a map from `inner`'s frame, the line turned about, and the way.
+            type Seen = (DAffine3, (DVec3, DVec3), f64);
+            let (seen, own): (Seen, Seen) = match inner == mover {
+                true => (
+                    (
+                        inner_to_outer,
+                        (
+                            inner_to_outer.transform_point3(joint.origin),
+                            inner_to_outer.transform_vector3(axis),
+                        ),
+                        way,
+                    ),
+                    (mover_rest.inverse() * pi, (joint.origin, axis), way),
+                ),
                 false => {
                     let back = pi.inverse() * *mover_rest;
-                    let now_m = pose(mover);
+                    let carried = (
+                        back.transform_point3(joint.origin),
+                        back.transform_vector3(axis),
+                    );
                     (
-                        back * now_m.inverse() * pi,
-                        (
-                            back.transform_point3(joint.origin),
-                            back.transform_vector3(axis),
-                        ),
-                        -way,
+                        (inner_to_outer, (joint.origin, axis), -way),
+                        (back * pose(mover).inverse() * pi, carried, -way),
                     )
                 }
             };
-            // The motion seen from `outer`: the mover's own turn or slide, carried into
-            // the still part's frame, or the reverse in the mover's.
-            let (line, sign) = match inner == mover {
-                true => (
-                    (
-                        inner_to_outer.transform_point3(joint.origin),
-                        inner_to_outer.transform_vector3(axis),
-                    ),
-                    way,
-                ),
-                false => ((joint.origin, axis), -way),
+            let track_of = |(map, (c, u), sign): &Seen, v: DVec3| {
+                let x = map.transform_point3(v);
+                match joint.rotational {
+                    true => super::wave::Track::turn(x, *u * sign.signum(), *c),
+                    false => super::wave::Track::slide(x, *u * sign.signum()),
+                }
             };
             let stride = si.vertices.len().div_ceil(samples.max(1)).max(1);
             for v in si.vertices.iter().step_by(stride) {
@@ -844,10 +851,7 @@ impl World {
                     continue;
                 };
                 let x = inner_to_outer.transform_point3(v.as_dvec3());
-                let track = match joint.rotational {
-                    true => super::wave::Track::turn(x, line.1 * sign.signum(), line.0),
-                    false => super::wave::Track::slide(x, line.1 * sign.signum()),
-                };
+                let track = track_of(&seen, v.as_dvec3());
                 let limit = f64::from(*limit);
                 use super::held::{held_by_a_face, moves_within, stays_out};
                 // Cheapest first: the last measure's room, the vertex's own rest
@@ -856,12 +860,13 @@ impl World {
                 if room.is_some_and(|r| moves_within(&track, &stretch, r, rounding)) {
                     continue;
                 }
-                let y = to_own.transform_point3(v.as_dvec3());
-                let own_track = match joint.rotational {
-                    true => super::wave::Track::turn(y, own_line.1 * own_sign.signum(), own_line.0),
-                    false => super::wave::Track::slide(y, own_line.1 * own_sign.signum()),
-                };
-                if held_by_a_face(own, &own_track, &stretch, tol, rounding) {
+                if held_by_a_face(
+                    own_mesh,
+                    &track_of(&own, v.as_dvec3()),
+                    &stretch,
+                    tol,
+                    rounding,
+                ) {
                     continue;
                 }
                 // Measured again where it is, as the sweep's own measure would, for
