@@ -843,11 +843,10 @@ mod tests {
         let pin = mesh(glam::Vec3::new(0.2, 0.2, 1.0));
         let plate = mesh(glam::Vec3::new(0.1, 2.0, 2.0));
         let at = DAffine3::from_translation(DVec3::new(0.2, 0.0, 0.0));
-        let hinge = |arm: f64| one_joint(DVec3::new(arm, 0.0, 0.0), DVec3::Z, true, 1.0);
         // About its own axis the pin's corners move at 0.1·√2 per radian: 0.05
         // of clearance lasts 0.35 rad. Hinged 10 away (beside the plate, so that
         // the turn carries the pin into it), the same gap lasts 5 mrad.
-        let own = hinge(0.0);
+        let own = one_joint(DVec3::ZERO, DVec3::Z, true, 1.0);
         assert!(meshes_apart(
             &pin,
             &DAffine3::IDENTITY,

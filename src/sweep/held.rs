@@ -49,13 +49,25 @@ pub fn held_by_a_face(
     limit: f64,
     rounding: f64,
 ) -> bool {
-    let (lo, hi) = track.bounds(stretch);
-    let pad = DVec3::splat(limit + rounding);
-    let query = Aabb::new((lo - pad).as_vec3(), (hi + pad).as_vec3());
-    mesh.bvh().intersect_aabb(&query).any(|f| {
-        let t = mesh.triangle(f).vertices().map(|c| c.as_dvec3());
-        keeps_over(&t, track, stretch, limit - rounding, rounding)
+    any_face_near(mesh, (track, stretch), limit + rounding, |t| {
+        keeps_over(t, track, stretch, limit - rounding, rounding)
     })
+}
+
+/// Whether `f` holds for some face of `mesh` whose box comes within `pad` of
+/// the point's way.
+fn any_face_near(
+    mesh: &TriMesh,
+    (track, stretch): (&Track, &Stretch),
+    pad: f64,
+    mut f: impl FnMut(&[DVec3; 3]) -> bool,
+) -> bool {
+    let (lo, hi) = track.bounds(stretch);
+    let pad = DVec3::splat(pad);
+    let query = Aabb::new((lo - pad).as_vec3(), (hi + pad).as_vec3());
+    mesh.bvh()
+        .intersect_aabb(&query)
+        .any(|i| f(&mesh.triangle(i).vertices().map(|c| c.as_dvec3())))
 }
 
 /// Whether a point outside `mesh` (a closed mesh, in its frame), going on along
@@ -64,13 +76,9 @@ pub fn held_by_a_face(
 /// passing a part's side, or turning past a face it crosses the plane of only
 /// beyond the face's edges, is outside all the way however close it passes.
 pub fn stays_out(mesh: &TriMesh, track: &Track, stretch: &Stretch, rounding: f64) -> bool {
-    let (lo, hi) = track.bounds(stretch);
-    let pad = DVec3::splat(2.0 * rounding);
-    let query = Aabb::new((lo - pad).as_vec3(), (hi + pad).as_vec3());
     let mut scratch = Vec::new();
-    !mesh.bvh().intersect_aabb(&query).any(|f| {
-        let t = mesh.triangle(f).vertices().map(|c| c.as_dvec3());
-        touches(&t, track, stretch, rounding, &mut scratch)
+    !any_face_near(mesh, (track, stretch), 2.0 * rounding, |t| {
+        touches(t, track, stretch, rounding, &mut scratch)
     })
 }
 

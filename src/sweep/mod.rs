@@ -1764,14 +1764,10 @@ impl JointContext<'_> {
         chains: &HashMap<usize, Vec<speed::ChainJoint>>,
         span: f64,
     ) -> HashMap<usize, Motion> {
-        let poses = self.reference_poses;
-        let scale = self.world.scale;
         chains
             .iter()
             .filter_map(|(&m, chain)| {
-                let p = poses[m]?;
-                let to_local =
-                    DAffine3::from_mat3_translation(p.matrix3, p.translation * scale).inverse();
+                let to_local = self.reference_pose(m)?.inverse();
                 let chain = chain
                     .iter()
                     .map(|j| speed::ChainJoint {
@@ -1784,7 +1780,7 @@ impl JointContext<'_> {
                     m,
                     Motion {
                         chain,
-                        unit: scale,
+                        unit: self.world.scale,
                         span,
                     },
                 ))
@@ -1804,13 +1800,21 @@ impl JointContext<'_> {
         }
     }
 
+    /// Link `l`'s pose at the reference, in world units.
+    fn reference_pose(&self, l: usize) -> Option<DAffine3> {
+        let p = self.reference_poses[l]?;
+        Some(DAffine3::from_mat3_translation(
+            p.matrix3,
+            p.translation * self.world.scale,
+        ))
+    }
+
     /// Every vertex of the moving links at the reference pose, in world units.
     fn for_each_moving_vertex(&self, moving: &[usize], mut f: impl FnMut(usize, DVec3)) {
         for &m in moving {
-            let (Some(s), Some(p)) = (&self.world.shapes[m], self.reference_poses[m]) else {
+            let (Some(s), Some(p)) = (&self.world.shapes[m], self.reference_pose(m)) else {
                 continue;
             };
-            let p = DAffine3::from_mat3_translation(p.matrix3, p.translation * self.world.scale);
             for v in &s.vertices {
                 f(m, p.transform_point3(v.as_dvec3()));
             }
@@ -2152,15 +2156,12 @@ impl JointContext<'_> {
         let (Some(m), Some(dir)) = (mover, bounds.onward) else {
             return 0.0;
         };
-        let (Some(motion), Some(memo), Some(rest_m)) = (
-            motions.get(&m),
-            self.memos.get_mut(&rest),
-            self.reference_poses[m],
-        ) else {
+        let Some(rest_m) = self.reference_pose(m) else {
             return 0.0;
         };
-        let scale = self.world.scale;
-        let rest_m = DAffine3::from_mat3_translation(rest_m.matrix3, rest_m.translation * scale);
+        let (Some(motion), Some(memo)) = (motions.get(&m), self.memos.get_mut(&rest)) else {
+            return 0.0;
+        };
         let held = self.world.depth_holds(
             (a, b),
             rest::DEPTH_SAMPLES,
@@ -2324,12 +2325,10 @@ impl JointContext<'_> {
                 }
             });
         let Some((m, rest_m, now_m)) =
-            mover.and_then(|m| Some((m, self.reference_poses[m]?, self.world.pose64(m)?)))
+            mover.and_then(|m| Some((m, self.reference_pose(m)?, self.world.pose64(m)?)))
         else {
             return !deeper.is_empty();
         };
-        let scale = self.world.scale;
-        let rest_m = DAffine3::from_mat3_translation(rest_m.matrix3, rest_m.translation * scale);
         // Seen from the mover, the other link moved: this carries its points back.
         let back = rest_m * now_m.inverse();
         deeper.iter().any(|&(p, inner)| {

@@ -689,14 +689,10 @@ impl World {
     ) -> bool {
         let mut index = 0;
         let mut depths_in = |w: &World, outer: usize, inner: usize| -> Option<()> {
-            let (so, si) = (w.shapes[outer].as_ref()?, w.shapes[inner].as_ref()?);
-            if !so.closed {
-                return None;
-            }
+            let (so, _, sampled) = w.depth_sampled(outer, inner, samples)?;
             let (po, pi) = (w.poses[outer]?, w.poses[inner]?);
-            let stride = si.vertices.len().div_ceil(samples.max(1)).max(1);
             let local_bounds = so.shape.compute_local_aabb();
-            for v in si.vertices.iter().step_by(stride) {
+            for v in sampled {
                 let i = index;
                 index += 1;
                 let p = pi * *v;
@@ -725,10 +721,7 @@ impl World {
                         memo.keep(i, local, room);
                         continue;
                     }
-                    match super::inside::winds_around(mesh, local) {
-                        true => (d, 0.0),
-                        false => (0.0, d),
-                    }
+                    depth_or_gap(mesh, local, d)
                 };
                 if let Some(memo) = memo.as_deref_mut() {
                     memo.remember(i, local, depth, gap);
@@ -746,10 +739,32 @@ impl World {
             }
             Some(())
         };
-        let x = depths_in(self, b, a);
-        let y = depths_in(self, a, b);
+        let [x, y] = depth_sides(a, b).map(|(outer, inner)| depths_in(self, outer, inner));
         self.pair_tests += 1;
         x.is_some() || y.is_some()
+    }
+
+    /// The shapes of `outer` and `inner`, and the vertices of `inner` measured
+    /// in `outer` (evenly strided down to `samples`): [`World::each_vertex_depth`]
+    /// numbers them in this order, side by side as [`depth_sides`] lists them;
+    /// `None` when `outer` is not closed.
+    #[allow(clippy::type_complexity)]
+    fn depth_sampled(
+        &self,
+        outer: usize,
+        inner: usize,
+        samples: usize,
+    ) -> Option<(
+        &LinkShape,
+        &LinkShape,
+        std::iter::StepBy<std::slice::Iter<'_, Vec3>>,
+    )> {
+        let (so, si) = (self.shapes[outer].as_ref()?, self.shapes[inner].as_ref()?);
+        if !so.closed {
+            return None;
+        }
+        let stride = si.vertices.len().div_ceil(samples.max(1)).max(1);
+        Some((so, si, si.vertices.iter().step_by(stride)))
     }
 
     /// Whether no sampled vertex of rest pair `a`–`b` (the vertices
@@ -785,18 +800,16 @@ impl World {
             return false;
         };
         let pose = |l: usize| if l == a { pa } else { pb };
-        let way = dir.signum() * joint.gain;
-        let end = travel * joint.gain * if joint.rotational { 1.0 } else { motion.unit };
+        let way = dir.signum();
+        let end = travel * if joint.rotational { 1.0 } else { motion.unit };
         let stretch = super::wave::Stretch::new(end);
         let rounding = f64::from(DepthMemo::ROUNDING);
         let mut index = 0;
         let mut held_in = |outer: usize, inner: usize| -> bool {
-            let (Some(so), Some(si)) = (&self.shapes[outer], &self.shapes[inner]) else {
+            // Nothing of these two is measured: nothing can count.
+            let Some((so, si, sampled)) = self.depth_sampled(outer, inner, samples) else {
                 return true;
             };
-            if !so.closed {
-                return true;
-            }
             let Some(mesh) = so.shape.as_trimesh() else {
                 return true;
             };
@@ -839,12 +852,11 @@ impl World {
             let track_of = |(map, (c, u), sign): &Seen, v: DVec3| {
                 let x = map.transform_point3(v);
                 match joint.rotational {
-                    true => super::wave::Track::turn(x, *u * sign.signum(), *c),
-                    false => super::wave::Track::slide(x, *u * sign.signum()),
+                    true => super::wave::Track::turn(x, *u * *sign, *c),
+                    false => super::wave::Track::slide(x, *u * *sign),
                 }
             };
-            let stride = si.vertices.len().div_ceil(samples.max(1)).max(1);
-            for v in si.vertices.iter().step_by(stride) {
+            for v in sampled {
                 let i = index;
                 index += 1;
                 let Some(limit) = memo.limits.get(i) else {
@@ -873,8 +885,9 @@ impl World {
                 // the next certificate and sample too.
                 let local = x.as_vec3();
                 let d = (mesh.project_local_point(local, false).point - local).length();
-                let out = !super::inside::winds_around(mesh, local);
-                let (depth, gap) = if out { (0.0, d) } else { (d, 0.0) };
+                let (depth, gap) = depth_or_gap(mesh, local, d);
+                // Outside, or on the surface, where no face lets it stay out.
+                let out = depth == 0.0;
                 memo.remember(i, local, depth, gap);
                 let room = limit + f64::from(gap - depth) - rounding;
                 let held = moves_within(&track, &stretch, room, rounding)
@@ -886,8 +899,9 @@ impl World {
             }
             true
         };
-        // The order of `each_vertex_depth`: `a`'s vertices in `b`, then `b`'s in `a`.
-        held_in(b, a) && held_in(a, b)
+        depth_sides(a, b)
+            .into_iter()
+            .all(|(outer, inner)| held_in(outer, inner))
     }
 
     /// How far `p` lies outside `link` posed at `frame` (both in world units):
@@ -1024,6 +1038,22 @@ fn sensor(shape: SharedShape) -> ColliderBuilder {
 
 /// Pseudo-normals (ORIENTED) only for closed meshes: on open shells they would
 /// claim an inside that does not exist.
+/// The two sides of a vertex-depth pair, `(outer, inner)`: `a`'s vertices in
+/// `b`, then `b`'s in `a`, the order their vertices are numbered in.
+fn depth_sides(a: usize, b: usize) -> [(usize, usize); 2] {
+    [(b, a), (a, b)]
+}
+
+/// A point `d` from `mesh`'s surface (its own frame): `(d, 0)` deep where the
+/// mesh winds around it ([`super::inside`]), else `(0, d)`, that far from
+/// getting in.
+fn depth_or_gap(mesh: &TriMesh, local: Vec3, d: f32) -> (f32, f32) {
+    match super::inside::winds_around(mesh, local) {
+        true => (d, 0.0),
+        false => (0.0, d),
+    }
+}
+
 fn trimesh(vertices: Vec<Vec3>, triangles: Vec<[u32; 3]>, oriented: bool) -> Option<SharedShape> {
     let flags = if oriented {
         TriMeshFlags::ORIENTED
