@@ -137,9 +137,9 @@ pub struct CheckArgs {
     /// [default: 0.01 × the moving part's bounding-box diagonal].
     #[arg(long, value_name = "LEN")]
     pub graze: Option<f64>,
-    /// Experimental: measure contact depth (open-shell rest pairs by how far
-    /// points cross each other's sheets instead of C008; each direction's
-    /// depth profile to the end of its search).
+    /// Report each contact's depth profile (`penetration` in the JSON, the
+    /// depth column and plots) to the end of its search; without it a
+    /// contact is measured only as far as its class needs.
     #[arg(long)]
     pub depth: bool,
     /// Prove every stretch between sweep samples clear (or find the contact
@@ -416,9 +416,9 @@ pub struct CalibrateArgs {
     /// bounding-box diagonal].
     #[arg(long, value_name = "LEN")]
     pub graze: Option<f64>,
-    /// Experimental: measure contact depth (open-shell rest pairs by how far
-    /// points cross each other's sheets instead of C008; each direction's
-    /// depth profile to the end of its search).
+    /// Report each contact's depth profile (`penetration` in the JSON, the
+    /// depth column and plots) to the end of its search; without it a
+    /// contact is measured only as far as its class needs.
     #[arg(long)]
     pub depth: bool,
     /// Do not test adjacent links against each other (see `check --help`).

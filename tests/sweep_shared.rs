@@ -279,10 +279,16 @@ fn under_depth_every_rest_pair_on_every_shared_asset_is_measured() {
 /// the front and, from about 1.6 rad on, through the side wall: sections at
 /// y = −0.3 show the door lying along the wall at 1.6 rad and 3 cm inside it at
 /// 2.3 rad. python-fcl, which ignores pairs touching at rest, only sees the
-/// handle meeting the body at 2.489 rad, and the default sweep agrees (the door
-/// and body touch at rest). Under `--depth` the door passes through: deeper than
-/// the graze depth before fcl's contact, deepest in the body's front corner
-/// beside the hinge, and more than 3 cm deep all the way from 1.6 rad to π.
+/// handle meeting the body at 2.489 rad. articheck measures the door against
+/// the body it rests on: it passes through, deeper than the graze depth before
+/// fcl's contact, deepest in the body's front corner beside the hinge, and
+/// more than 3 cm deep all the way from 1.6 rad to π. The default sweep says
+/// the same: its first contact is that corner, a few degrees open. The two
+/// doors hang on one hinge line and meet in one plane (the lower door's top at
+/// y = −0.5416 in the door frame, the upper door's bottom there too): turning
+/// either slides it along the other, which no sweep may count as a contact.
+/// It did, at 1.9°, while the parts of rest pairs away from their contact
+/// counted touching in a plane as meeting.
 #[test]
 fn the_refrigerator_door_swings_its_hinge_edge_through_the_body_corner() {
     let Some(root) = common::shared_assets() else {
@@ -316,14 +322,27 @@ fn the_refrigerator_door_swings_its_hinge_edge_through_the_body_corner() {
     assert!(inside.len() > 10, "{:?}", pen.profile);
     assert!(inside.iter().all(|p| p[1] > 0.03), "{:?}", pen.profile);
     assert!(pen.depth_at_limit > 0.03, "{pen:?}");
-    // Opening is free of any stop the default sweep can see before the handle's.
+    // The default sweep stops the door at the same corner, long before the handle.
     let default = sweep(&path);
-    let fc = joint(&default, "joint_0")
-        .first_contact
-        .upper
-        .as_ref()
-        .unwrap();
-    assert!((fc.q - 2.489).abs() < 0.01, "{fc:?}");
+    let d = joint(&default, "joint_0");
+    let fc = d.first_contact.upper.as_ref().unwrap();
+    assert_eq!(fc.links, ["link_0", "link_2"], "{fc:?}");
+    assert!(fc.q < 0.1, "{fc:?}");
+    assert_eq!(
+        d.contact_class.as_ref().unwrap().upper,
+        articheck::sweep::ContactClass::PassesThrough
+    );
+    for r in [&default, &r] {
+        for s in &r.sweep.as_ref().unwrap().sweeps {
+            for c in [&s.first_contact.upper, &s.first_contact.lower] {
+                let doors = c.as_ref().is_some_and(|c| {
+                    c.links.contains(&"link_0".to_string())
+                        && c.links.contains(&"link_1".to_string())
+                });
+                assert!(!doors, "{}: the doors slide on each other: {c:?}", s.joint);
+            }
+        }
+    }
 }
 
 /// Flush parts that slide free, checked by picture: the table's drawers slide out
@@ -363,26 +382,50 @@ fn under_depth_the_table_drawers_slide_out_clean_and_the_dishwasher_knobs_sink_i
 }
 
 /// The same PartNet dishwasher with two joint conventions: kitchen-models (door
-/// origin rpy −π/2, limits [0, π/2]) and GenSim2 (no rpy, limits [−π/2, 0]).
-/// The physical stops must agree: the free intervals map onto each other by
-/// q_gensim2 = −q_kitchen.
+/// origin rpy −π/2, limits [0, π/2]: closed at q = 0) and GenSim2 (no rpy,
+/// limits [−π/2, 0]: open at q = 0), so q_gensim2 = q_kitchen − π/2. Each
+/// sweeps the door against the body it rests on from its own reference, and
+/// what lies in contact there is the rest the door is measured from. Closed,
+/// the door's hinge edge sits clear of the body's front lip; opening, it dips
+/// into the lip and, open, lies about 4 cm in it (`--depth`: 3.9 cm at 88°):
+/// the kitchen door passes through. GenSim2 takes that open pose as its rest,
+/// and closing from it the lip dips at most about 6 mm into the door's hinge
+/// edge (measured by hand: posed with trimesh, rays from the lip point), under
+/// the 10.4 mm graze depth: a graze. The racks, far from the door, are free in
+/// both.
 #[test]
-fn the_two_dishwasher_conventions_give_mirrored_stops() {
+fn the_two_dishwasher_conventions_measure_the_door_from_their_own_rest() {
     let Some(root) = common::shared_assets() else {
         return;
     };
     let k = sweep(&root.join("kitchen-models/12428_dishwasher/mobility.urdf"));
     let g = sweep(&root.join("gensim2/12428_dishwasher_gensim2/mobility.urdf"));
     let (dk, dg) = (joint(&k, "joint_4"), joint(&g, "joint_4"));
-    let (fk, fg) = (dk.free.unwrap(), dg.free.unwrap());
-    assert!(
-        (fk[0] + fg[1]).abs() < 1e-3 && (fk[1] + fg[0]).abs() < 1e-3,
-        "kitchen {fk:?} vs gensim2 {fg:?}"
+    use articheck::sweep::ContactClass;
+    for (s, up) in [(dk, true), (dg, false)] {
+        let c = if up {
+            &s.first_contact.upper
+        } else {
+            &s.first_contact.lower
+        };
+        let c = c.as_ref().unwrap_or_else(|| panic!("{s:?}"));
+        assert_eq!(c.links, ["link_4", "link_5"], "{c:?}");
+    }
+    let (ck, cg) = (
+        dk.contact_class.as_ref().unwrap(),
+        dg.contact_class.as_ref().unwrap(),
     );
     assert_eq!(
-        (dk.status.upper, dk.status.lower),
-        (dg.status.lower, dg.status.upper)
+        (ck.upper, cg.lower),
+        (ContactClass::PassesThrough, ContactClass::Graze)
     );
+    for r in [&k, &g] {
+        assert!(
+            !r.diagnostics.iter().any(|d| d.code == "C008"),
+            "{:?}",
+            r.diagnostics
+        );
+    }
 }
 
 /// Recorded by hand from renders and the meshes.
@@ -403,9 +446,11 @@ fn hand_checked_expectations_on_shared_assets() {
     );
     // The lower door (`joint_0`) rests on the body (`link_2`) a hair apart:
     // fcl reports them in contact at q = 0. A pair within the tolerance is a
-    // rest pair, so the door is not blocked at its reference any more; it
-    // opens until its handle meets the body, where the python-fcl peer (which
-    // ignores rest pairs) puts it too: 2.489 rad.
+    // rest pair, so the door is not blocked at its reference; measured from
+    // there, its hinge edge first cuts into the body's front corner a few
+    // degrees open (see the refrigerator test below), long before its handle
+    // meets the body at 2.489 rad, where the python-fcl peer (which ignores
+    // rest pairs) puts the first contact.
     let fridge_sweep = fridge.sweep.as_ref().unwrap();
     assert!(
         rest.iter()
@@ -423,12 +468,9 @@ fn hand_checked_expectations_on_shared_assets() {
         .first_contact
         .upper
         .as_ref()
-        .expect("the handle meets the body");
-    assert_eq!(
-        up.links,
-        ["handle_link_0".to_string(), "link_2".to_string()]
-    );
-    assert!((up.q - 2.489).abs() < 2e-3, "{up:?}");
+        .expect("the door meets the body");
+    assert_eq!(up.links, ["link_0".to_string(), "link_2".to_string()]);
+    assert!(up.q > 0.01 && up.q < 0.1, "{up:?}");
     // The bottle cap's limits exclude 0: the reference is clamped to -0.008.
     let bottle = sweep(&root.join("genesis/3763_bottle/mobility.urdf"));
     let setup = &bottle.sweep.as_ref().unwrap().sweep_setup;
@@ -442,16 +484,22 @@ fn hand_checked_expectations_on_shared_assets() {
         .find(|s| s.kind == "prismatic")
         .unwrap();
     assert!((cap.reference + 0.008).abs() < 1e-12, "{cap:?}");
-    // The microwave's open-shell door cuts through the body's front at rest: the
-    // pair cannot be measured, and the report says so instead of calling the door free.
+    // The microwave's open-shell door cuts through the body's front at rest; the
+    // pair is measured by how far each one's points cross the other's sheets
+    // (it was left out, C008, before), and the door meets the body as it opens.
     let microwave = sweep(&root.join("kitchen-models/7167_microwave/mobility.urdf"));
     assert!(
-        microwave.diagnostics.iter().any(|d| d.code == "C008"
-            && d.message.contains("`link_0`")
-            && d.message.contains("`link_3`")),
+        !microwave.diagnostics.iter().any(|d| d.code == "C008"),
         "{:?}",
         microwave.diagnostics
     );
+    let door = joint(&microwave, "joint_0");
+    let hit = door
+        .first_contact
+        .upper
+        .as_ref()
+        .expect("the door meets the body");
+    assert_eq!(hit.links, ["link_0", "link_3"], "{hit:?}");
     // The continuous pendulum joints are swept a full turn each way.
     let pendulum = sweep(&root.join("example-robot-data/double_pendulum_continuous/example-robot-data/robots/double_pendulum_description/urdf/double_pendulum_continuous.urdf"));
     for s in &pendulum.sweep.as_ref().unwrap().sweeps {

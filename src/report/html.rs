@@ -273,9 +273,7 @@ fn fmt_proof(kind: &str, why: &Option<crate::sweep::proof::Uncertified>) -> Stri
         crate::sweep::proof::GapKind::Sampled => {
             "; <code>--certify</code> proves it or finds the contact"
         }
-        crate::sweep::proof::GapKind::UntestedRestPair => {
-            "; C008: <code>--depth</code> measures the pair"
-        }
+        crate::sweep::proof::GapKind::UntestedRestPair => "; C008: no measure covers the pair",
         _ => "",
     };
     format!(

@@ -38,14 +38,22 @@ pub fn plan(report: &SweepReport, margin: Option<f64>) -> Vec<LimitEdit> {
                     if up { c.upper } else { c.lower }
                 })
         };
+        // Where it gets deeper than the graze depth: measured on the first
+        // contact's pair (`--depth`), or another pair's contact past a graze.
         let deep = |up: bool| {
-            s.penetration.as_ref().and_then(|p| {
+            let other = if up {
+                &s.deep_contact.upper
+            } else {
+                &s.deep_contact.lower
+            };
+            let first = s.penetration.as_ref().and_then(|p| {
                 if up {
                     p.upper.q_beyond_graze
                 } else {
                     p.lower.q_beyond_graze
                 }
-            })
+            });
+            other.as_ref().map(|c| c.q).or(first)
         };
         for (bound, status, old, free_end, dir, class, deep) in [
             (

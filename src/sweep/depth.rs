@@ -562,6 +562,18 @@ pub struct Deepest {
     pub at: DVec3,
 }
 
+/// What a run of samples along one direction knows of each watched point from
+/// the sample before: where it was (in the watched faces' frame) and a bound
+/// on how far it then was behind any face it had gone through, counted or not
+/// (its foot may be off the sheet). Behind a face it went through before, a
+/// point gets no deeper than it moves; through a face it crossed since, no
+/// deeper than its chord since (on a slide, or a turn of less than half a
+/// turn). So each point is looked for only that far past the faces, and one
+/// going deeper behind a face keeps being found, where one reach for all
+/// points had to grow with the fastest of them.
+#[derive(Default)]
+pub struct Trail(Vec<Option<(DVec3, f64)>>);
+
 impl Watch {
     /// `points` in `x`'s frame; `x_to_y` carries them into `y`'s frame at rest;
     /// `bulk`: the centroids of all of `x` and all of `y` in their own frames.
@@ -642,7 +654,7 @@ impl Watch {
         reach: f64,
     ) {
         self.allowance = (0..self.points.len())
-            .map(|i| self.point_depth(i, mesh, sheet, x_to_y, None, [tol, reach, 0.0]))
+            .map(|i| self.point_depth(i, (mesh, sheet), x_to_y, None, [tol, reach, 0.0], None))
             .collect();
     }
 
@@ -664,11 +676,14 @@ impl Watch {
         tol: f64,
         reach: f64,
     ) -> Option<Deepest> {
-        self.deepest_above(mesh, sheet, x_to_y, path, [tol, reach], 0.0)
+        self.deepest_above(mesh, sheet, x_to_y, path, [tol, reach], 0.0, None)
     }
 
     /// The same, counting only excesses over `floor`: points that cannot
-    /// beat it are not looked at.
+    /// beat it are not looked at. With a `trail` of the last sample (a slide,
+    /// or a turn of less than half a turn since), each point is looked for
+    /// only as far as it can have got: see [`Trail`].
+    #[allow(clippy::too_many_arguments)]
     pub fn deepest_above(
         &self,
         mesh: &TriMesh,
@@ -677,9 +692,16 @@ impl Watch {
         path: Path,
         [tol, reach]: [f64; 2],
         floor: f64,
+        mut trail: Option<&mut Trail>,
     ) -> Option<Deepest> {
         let arc = self.arc(x_to_y, path);
-        let bound = mesh.local_aabb().loosened(reach as f32);
+        if matches!(path, Path::Chord) {
+            trail = None;
+        }
+        if let Some(t) = trail.as_deref_mut() {
+            t.0.resize(self.points.len(), None);
+        }
+        let bounds = mesh.local_aabb();
         // The deepest point last time is likely the deepest again: asked first,
         // it lets more points and faces be skipped. Ties go to the lowest index,
         // so the order does not change the answer.
@@ -690,23 +712,44 @@ impl Watch {
         };
         for i in self.deepest_last.order(self.points.len()) {
             let p = x_to_y.transform_point3(self.points[i]);
-            if !bound.contains_local_point(p.as_vec3()) {
-                continue;
-            }
             // A point on the far side of a face got there by moving: its depth
             // is at most how far it moved since rest (and a tolerance, when it
             // rested on the face). Points that cannot beat the deepest so far are
             // skipped, and no face farther than that bound is looked at.
             let moved = p.distance(self.rest[i]) + tol;
-            if !beats(moved - self.allowance[i], i, &best) {
-                continue;
-            }
-            let reach = reach.min(moved + tol);
+            let last = trail.as_deref().and_then(|t| t.0[i]);
+            let outer = last.map_or(reach, |(q, crossed)| crossed + p.distance(q) + tol);
+            let reach = outer.min(moved + tol);
+            let mut crossed = 0.0;
             let above = self.allowance[i] + best.map_or(floor, |(b, _)| b.excess);
-            let d = self.point_depth(i, mesh, sheet, x_to_y, arc.as_ref(), [tol, reach, above])
-                - self.allowance[i];
-            if beats(d, i, &best) {
-                best = Some((Deepest { excess: d, at: p }, i));
+            let looked = bounds
+                .loosened(outer as f32)
+                .contains_local_point(p.as_vec3())
+                && beats(moved - self.allowance[i], i, &best);
+            if looked {
+                let follow = trail.is_some().then_some(&mut crossed);
+                let d = self.point_depth(
+                    i,
+                    (mesh, sheet),
+                    x_to_y,
+                    arc.as_ref(),
+                    [tol, reach, above],
+                    follow,
+                ) - self.allowance[i];
+                if beats(d, i, &best) {
+                    best = Some((Deepest { excess: d, at: p }, i));
+                }
+            }
+            if let Some(t) = trail.as_deref_mut() {
+                // Not looked at: no deeper than it could have got.
+                t.0[i] = Some((
+                    p,
+                    if looked {
+                        f64::max(crossed, above)
+                    } else {
+                        reach
+                    },
+                ));
             }
         }
         if let Some((_, i)) = best {
@@ -893,15 +936,17 @@ impl Watch {
 
     /// The depth of point `i` carried by `x_to_y` past `y`'s faces, looking
     /// `reach` past it; exact when deeper than `above`, and otherwise at most
-    /// `above` (faces it is no deeper behind are not looked at).
+    /// `above` (faces it is no deeper behind are not looked at). `crossed`, when
+    /// given, is raised to the farthest it is behind any face it went through,
+    /// within the faces looked at, counted or not.
     fn point_depth(
         &self,
         i: usize,
-        mesh: &TriMesh,
-        sheet: &Sheet,
+        (mesh, sheet): (&TriMesh, &Sheet),
         x_to_y: &DAffine3,
         arc: Option<&Arc>,
         [tol, reach, above]: [f64; 3],
+        mut crossed: Option<&mut f64>,
     ) -> f64 {
         let p = x_to_y.transform_point3(self.points[i]);
         let p0 = self.rest[i];
@@ -926,7 +971,13 @@ impl Watch {
                 continue;
             }
             let d = n.dot(p - a);
-            if d.abs() <= depth || d.abs() < above || d.abs() > reach {
+            // Beyond the reach it cannot count, but the deepest crossing
+            // there is still worth knowing to whoever follows the point.
+            let far = d.abs() > reach;
+            if d.abs() <= depth
+                || d.abs() < above
+                || (far && crossed.as_deref().is_none_or(|c| d.abs() <= *c))
+            {
                 continue;
             }
             let d0 = n.dot(p0 - a);
@@ -946,11 +997,18 @@ impl Watch {
             // past its rim.
             // The foot on `f` itself is on the surface; only a foot past `f`'s
             // edges needs the search for a coplanar neighbour.
+            if !sheet.went_through(f, [p0, p], [d0, d], resting, arc, tol) {
+                continue;
+            }
+            if let Some(c) = crossed.as_deref_mut() {
+                *c = c.max(d.abs());
+            }
             let foot = p - d * n;
-            if sheet.went_through(f, [p0, p], [d0, d], resting, arc, tol)
-                && (sheet.covers(f, foot) || on_surface(mesh, foot, tol))
-            {
+            if !far && (sheet.covers(f, foot) || on_surface(mesh, foot, tol)) {
                 if *self.embedded[i].get_or_init(|| sheet.encloses(p0)) {
+                    if let Some(c) = crossed {
+                        *c = 0.0;
+                    }
                     return 0.0;
                 }
                 // Past a sheet, as far as it went behind it; past a solid's face,
@@ -1073,6 +1131,7 @@ impl SheetPair {
     /// (world units), `a` having moved along `path` relative to `b` (an arc's
     /// axis in world coordinates), looking `reach` past the deepest allowance;
     /// the point in world coordinates. Only excesses over `floor` count.
+    /// `trails`: each side's [`Trail`] from the last sample, kept up to date.
     pub fn deepest(
         &self,
         pa: &DAffine3,
@@ -1080,9 +1139,10 @@ impl SheetPair {
         path: Path,
         [tol, reach]: [f64; 2],
         floor: f64,
+        mut trails: Option<&mut [Trail; 2]>,
     ) -> Option<Deepest> {
         let mut best: Option<Deepest> = None;
-        for side in self.sides(pa, pb, path, reach) {
+        for (k, side) in self.sides(pa, pb, path, reach).into_iter().enumerate() {
             let above = best.map_or(floor, |b| b.excess);
             let (mesh, sheet) = side.faces;
             if let Some(d) = side.watch.deepest_above(
@@ -1092,6 +1152,7 @@ impl SheetPair {
                 side.path,
                 [tol, side.reach],
                 above,
+                trails.as_deref_mut().map(|t| &mut t[k]),
             ) && d.excess > above
             {
                 best = Some(Deepest {
@@ -1272,6 +1333,35 @@ mod tests {
         let bulk = [DVec3::new(0.5, 0.5, 0.3), DVec3::new(0.5, 0.5, -0.1)];
         let w = Watch::new(vec![p0], &DAffine3::IDENTITY, bulk);
         (mesh, sheet, w)
+    }
+
+    /// A point followed from sample to sample is looked for as far behind the
+    /// sheet as it got: pushed 0.3 through in steps of 0.05, it reads 0.3 deep,
+    /// where looked for afresh, 0.06 past the faces, it is not found at all.
+    #[test]
+    fn a_followed_point_is_as_deep_as_it_went_past_any_first_reach() {
+        let (mesh, sheet, w) = point_over_unit_sheet(DVec3::new(0.5, 0.5, 0.1));
+        let (tol, reach) = (1e-3, 0.06);
+        let at = |z: f64| DAffine3::from_translation(DVec3::new(0.0, 0.0, z - 0.1));
+        let mut trail = Trail::default();
+        let mut followed = 0.0;
+        for k in 1..=8 {
+            let z = 0.1 - 0.05 * k as f64;
+            followed = w
+                .deepest_above(
+                    &mesh,
+                    &sheet,
+                    &at(z),
+                    Path::Line,
+                    [tol, reach],
+                    0.0,
+                    Some(&mut trail),
+                )
+                .map_or(0.0, |d| d.excess);
+        }
+        assert!((followed - 0.3).abs() < 1e-9, "{followed}");
+        let afresh = w.deepest(&mesh, &sheet, &at(-0.3), Path::Line, tol, reach);
+        assert!(afresh.is_none(), "{afresh:?}");
     }
 
     #[test]

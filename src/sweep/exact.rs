@@ -147,6 +147,22 @@ impl<'m> LeafTriangles<'m> {
 /// Whether mesh `a` posed at `pa` and mesh `b` at `pb` share a point (f64 poses
 /// in the same units as the meshes).
 pub fn meshes_intersect(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3) -> bool {
+    meshes_meet(a, pa, b, pb, triangles_intersect)
+}
+
+/// Whether some triangle of mesh `a` posed at `pa` passes through one of mesh
+/// `b` at `pb` ([`triangles_cross`]): more than touching it.
+pub fn meshes_cross(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3) -> bool {
+    meshes_meet(a, pa, b, pb, triangles_cross)
+}
+
+fn meshes_meet(
+    a: &TriMesh,
+    pa: &DAffine3,
+    b: &TriMesh,
+    pb: &DAffine3,
+    meet: fn(&[DVec3; 3], &[DVec3; 3]) -> bool,
+) -> bool {
     let ab = pa.inverse() * *pb;
     let (b_in_a, a_in_b) = (BoxFrame::new(&ab), BoxFrame::new(&ab.inverse()));
     // Loosen boxes so f32 rounding of the relative pose cannot drop a true pair.
@@ -171,7 +187,7 @@ pub fn meshes_intersect(a: &TriMesh, pa: &DAffine3, b: &TriMesh, pb: &DAffine3) 
                 .is_none_or(|ib| a_in_b.crosses_plane(&ba, b, ib, slack))
     }) {
         let ((ta, la, ha), (tb, lb, hb)) = leaves.get(ia, ib);
-        if la.cmple(hb).all() && lb.cmple(ha).all() && triangles_intersect(&ta, &tb) {
+        if la.cmple(hb).all() && lb.cmple(ha).all() && meet(&ta, &tb) {
             return true;
         }
     }
@@ -209,6 +225,32 @@ pub fn triangles_intersect(t1: &[DVec3; 3], t2: &[DVec3; 3]) -> bool {
     let (a0, a1) = interval(t1, &d1, axis);
     let (b0, b1) = interval(t2, &d2, axis);
     a0 <= b1 && b0 <= a1
+}
+
+/// Whether each triangle has corners strictly on both sides of the other's
+/// plane (beyond rounding) and the two overlap along the line the planes
+/// meet in: one passes through the other. Lying in one plane, or touching
+/// along an edge or at a corner, is not:
+/// flush parts sliding on each other (two doors on one hinge line, their
+/// edges in one plane) touch all the way and never pass through.
+pub fn triangles_cross(t1: &[DVec3; 3], t2: &[DVec3; 3]) -> bool {
+    let n1 = (t1[1] - t1[0]).cross(t1[2] - t1[0]);
+    let n2 = (t2[1] - t2[0]).cross(t2[2] - t2[0]);
+    if n1.length_squared() == 0.0 || n2.length_squared() == 0.0 {
+        return false;
+    }
+    let d2 = t2.map(|p| snap(n1.dot(p - t1[0]), rounding(n1, t2)));
+    let d1 = t1.map(|p| snap(n2.dot(p - t2[0]), rounding(n2, t1)));
+    let both_sides = |d: &[f64; 3]| d.iter().any(|&x| x > 0.0) && d.iter().any(|&x| x < 0.0);
+    if !both_sides(&d1) || !both_sides(&d2) {
+        return false;
+    }
+    let axis = n1.cross(n2).abs().max_position();
+    let (a0, a1) = interval(t1, &d1, axis);
+    let (b0, b1) = interval(t2, &d2, axis);
+    // Overlapping by more than rounding: meeting end to end is touching.
+    let rounding = 1e-9 * (a0.abs() + a1.abs() + b0.abs() + b1.abs());
+    a0.max(b0) + rounding < a1.min(b1)
 }
 
 /// How close to zero a distance of a corner of `t` along `n` (unscaled) can be
@@ -340,5 +382,49 @@ mod tests {
             !triangles_intersect(&base, &t([3.0, 3.0, 0.0], [4.0, 3.0, 0.0], [3.0, 4.0, 0.0])),
             "coplanar apart"
         );
+    }
+
+    /// Passing through is more than touching: the parts of a rest pair away from
+    /// their contact slide on each other in one plane or along an edge.
+    #[test]
+    fn only_triangles_passing_through_each_other_cross() {
+        let base = t([0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]);
+        let pierce = t([0.5, 0.5, -1.0], [0.5, 0.5, 1.0], [1.0, 0.2, 1.0]);
+        assert!(triangles_cross(&base, &pierce) && triangles_cross(&pierce, &base));
+        let cases = [
+            (
+                t([1.0, 1.0, 0.0], [3.0, 1.0, 0.0], [1.0, 3.0, 0.0]),
+                "coplanar overlap",
+            ),
+            (
+                t([0.5, 0.5, 0.0], [0.5, 0.5, 1.0], [1.0, 0.2, 1.0]),
+                "a corner on the face",
+            ),
+            (
+                t([0.2, 0.2, 0.0], [1.0, 0.2, 0.0], [0.6, 0.2, 1.0]),
+                "an edge on the face",
+            ),
+            // Two walls standing on one floor line, end to end: their planes meet
+            // in the line x = 1, which each only reaches at its end.
+            (
+                t([1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [1.0, 1.0, 1.0]),
+                "meeting at the end",
+            ),
+        ];
+        for (other, what) in cases {
+            assert!(!triangles_cross(&base, &other), "{what}");
+            assert!(!triangles_cross(&other, &base), "{what}");
+        }
+        // Each through the other's plane, their stretches on the line the planes
+        // meet in end to end at the origin: touching at a point.
+        let flat = t([0.0, -1.0, 0.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]);
+        let upright = t([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+        assert!(triangles_intersect(&flat, &upright));
+        assert!(!triangles_cross(&flat, &upright));
+        let past = t([-0.1, 0.0, -1.0], [-0.1, 0.0, 1.0], [1.0, 0.0, 0.0]);
+        assert!(triangles_cross(&flat, &past));
+        // Just through: a corner 1e-6 past the plane.
+        let dip = t([0.5, 0.5, -1e-6], [0.5, 0.5, 1.0], [1.0, 0.2, 1.0]);
+        assert!(triangles_cross(&base, &dip));
     }
 }

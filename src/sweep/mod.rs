@@ -58,10 +58,9 @@ pub struct SweepOptions {
     /// default [`DEFAULT_GRAZE`] × the moving part's bounding-box diagonal.
     /// 0: every contact passes through.
     pub graze: Option<f64>,
-    /// Measure depth (experimental, `--depth`): open-shell rest pairs are
-    /// tested by how far points cross each other's sheets instead of being
-    /// left out (C008), and every contact gets a depth profile, a class
-    /// (graze or passes-through) and, for grazes, C009 instead of C001.
+    /// Report depth (`--depth`): every contact's depth profile to the end of
+    /// its search, past the limit too. Without it a contact is measured only
+    /// as far as its class (graze or passes-through) needs.
     pub depth: bool,
     /// Prove the stretches between samples that no clearance certificate
     /// covers ([`proof`]); without it they are reported as sampled.
@@ -100,6 +99,10 @@ pub const PAST_LIMIT_TOLERANCES: f64 = 20.0;
 
 /// Bisection stops when the bracket is narrower than this (rad, or asset units).
 pub const RESOLUTION: f64 = 1e-9;
+
+/// How many grazes of other pairs the search for a deeper contact past a
+/// grazing first contact passes over before it stops looking.
+const GRAZES_PASSED: usize = 4;
 
 /// Default graze depth as a fraction of the moving part's bounding-box
 /// diagonal (1 cm on a 1 m door): a hinge axis a little off digs this deep.
@@ -212,6 +215,7 @@ impl JointSweep {
             f[LOWER] = g[LOWER];
         }
         self.first_contact.lower = lower.first_contact.lower;
+        self.deep_contact.lower = lower.deep_contact.lower;
         self.status.lower = lower.status.lower;
         if let (Some(p), Some(l)) = (&mut self.penetration, lower.penetration) {
             p.lower = l.lower;
@@ -243,6 +247,10 @@ impl JointSweep {
             free: None,
             searched: None,
             first_contact: Directions {
+                upper: None,
+                lower: None,
+            },
+            deep_contact: Directions {
                 upper: None,
                 lower: None,
             },
@@ -299,6 +307,10 @@ pub struct JointSweep {
     /// `free-past-limit`; one full turn for rotations).
     pub searched: Option<[f64; 2]>,
     pub first_contact: Directions<Option<Contact>>,
+    /// Where another pair first passes through (deeper than the graze depth
+    /// before the limit) when the first contact only grazes: a finger tip
+    /// grazing its finger before the finger meets the palm.
+    pub deep_contact: Directions<Option<Contact>>,
     pub status: Directions<Status>,
     /// Depth along the sweep after each first contact (with `--depth`).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -404,7 +416,6 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
         (&rigid, &skipped),
         near_at_rest.as_deref(),
         tol_w,
-        options.depth,
     );
     let links = kin.link_names.len();
     let neighbours = |pairs: &mut dyn Iterator<Item = (usize, usize)>| {
@@ -628,7 +639,6 @@ fn find_rest_contacts(
     (rigid, skipped): (&[usize], &HashSet<(usize, usize)>),
     close: Option<&[(usize, usize)]>,
     tol_w: f32,
-    sheets: bool,
 ) -> Vec<RestContact> {
     let candidates = world.candidates();
     let touching: HashSet<(usize, usize)> = candidates
@@ -684,7 +694,7 @@ fn find_rest_contacts(
         } else {
             (b, a)
         };
-        let mut rc = rest::measure(world, x, y, tol_w, contained, sheets);
+        let mut rc = rest::measure(world, x, y, tol_w, contained);
         if contained {
             rc.overlap = None;
         }
@@ -753,7 +763,7 @@ struct JointContext<'a> {
 }
 
 /// How a pair is tested during one joint's sweep.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq)]
 enum PairTest {
     /// Surfaces or containment of the plain meshes; `.0` is the moving link.
     Plain(usize, usize),
@@ -795,7 +805,7 @@ struct Probe {
     kind: ProbeKind,
 }
 
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq)]
 enum ProbeKind {
     /// The surfaces of two copies meet; with `containment`, also one closed
     /// mesh holding the other (containment implies overlapping boxes too).
@@ -872,6 +882,15 @@ struct Reach<'c> {
 
 struct Hit {
     test: PairTest,
+    /// The probe that found it.
+    kind: ProbeKind,
+}
+
+impl Hit {
+    /// Found by a sheet pair's own depth probe (not its exact test outside the bands).
+    fn by_sheet_depth(&self) -> bool {
+        matches!(self.kind, ProbeKind::Sheet { .. })
+    }
 }
 
 /// What one search along a direction found: the first contact, and what of
@@ -1039,6 +1058,7 @@ impl JointContext<'_> {
         let mut depths = [Penetration::default(), Penetration::default()];
         let mut classes = [ContactClass::None, ContactClass::None];
         let mut blocked: [Option<BlockedBy>; 2] = [None, None];
+        let mut deep_contacts: [Option<Contact>; 2] = [None, None];
         let mut uncertified: [Option<proof::Uncertified>; 2] = [None, None];
         let graze = self
             .options
@@ -1117,7 +1137,7 @@ impl JointContext<'_> {
                         ji,
                         &pairs,
                         (r, limit, end),
-                        (q, hit.test),
+                        (q, hit.test, hit.by_sheet_depth()),
                         (graze, per_unit),
                         extent,
                     );
@@ -1134,6 +1154,18 @@ impl JointContext<'_> {
                         true if self.contained_at_rest(hit.test) => ContactClass::PassesThrough,
                         true => ContactClass::Graze,
                     };
+                    if classes[d] == ContactClass::Graze {
+                        deep_contacts[d] = self.deep_past_graze(
+                            ji,
+                            (&pairs, hit.test),
+                            &motions,
+                            (r, free[d], limit, end),
+                            (graze, per_unit),
+                        );
+                        if deep_contacts[d].is_some() {
+                            classes[d] = ContactClass::PassesThrough;
+                        }
+                    }
                 }
             }
         }
@@ -1161,6 +1193,11 @@ impl JointContext<'_> {
         out.blocked_by = Directions {
             upper: upper_b,
             lower: lower_b,
+        };
+        let [lower_d, upper_d] = deep_contacts;
+        out.deep_contact = Directions {
+            upper: upper_d,
+            lower: lower_d,
         };
         let [lower_c, upper_c] = contacts;
         out.free = Some(free);
@@ -1309,40 +1346,92 @@ impl JointContext<'_> {
 
     /// The excess depth (world units) at joint value `q` of every sheet pair
     /// of the sweep and of `extra` (sides taken just before the first contact,
-    /// counted only past `extra_from`), with the deepest pair.
+    /// counted only past `extra_from`), with the deepest pair. `trails`: one
+    /// per sheet pair and one for `extra`, from the sample before, when every
+    /// point is to be followed rather than looked for `reach` past the faces.
     fn depth_at(
         &mut self,
         ji: usize,
         q: f64,
-        sheets: &[usize],
-        extra: Option<&(depth::SheetPair, f64, f64)>,
-        (reach, floor): (f64, f64),
+        (sheets, extra): (&[usize], Option<&(depth::SheetPair, f64, f64)>),
+        [reach, floor]: [f64; 2],
+        mut trails: Option<&mut [[depth::Trail; 2]]>,
     ) -> (f64, Option<(usize, usize, glam::DVec3)>) {
         let mut qs = self.reference.to_vec();
         qs[ji] = q;
         self.world.pose_links(&qs);
         let tol = self.tol_w as f64;
         let mut best = (floor, None);
-        for &k in sheets {
-            // Bands farther apart than any point can be past a face.
-            if self.world.sheet_clearance(k, reach) > tol {
+        for (n, &k) in sheets.iter().enumerate() {
+            // Bands farther apart than any point can be past a face. Followed
+            // points have no such bound, and are followed at every sample.
+            let trail = trails.as_deref_mut().map(|t| &mut t[n]);
+            if trail.is_none() && self.world.sheet_clearance(k, reach) > tol {
                 continue;
             }
-            if let Some(d) = self.world.sheet_depth(k, [tol, reach], best.0)
+            if let Some(d) = self.world.sheet_depth(k, [tol, reach], best.0, trail)
                 && d.excess > best.0
             {
                 let sp = &self.world.sheet_pairs[k];
                 best = (d.excess, Some((sp.a, sp.b, d.at)));
             }
         }
+        let trail = trails.and_then(|t| t.last_mut());
         if let Some((sp, from, dir)) = extra
             && (q - from) * dir > 0.0
-            && let Some(d) = self.world.loose_sheet_depth(sp, [tol, reach], best.0)
+            && let Some(d) = self
+                .world
+                .loose_sheet_depth(sp, [tol, reach], best.0, trail)
             && d.excess > best.0
         {
             best = (d.excess, Some((sp.a, sp.b, d.at)));
         }
         best
+    }
+
+    /// After a first contact `grazed` that only grazes up to the limit, the
+    /// first contact of the other pairs (searched on from `free`, the last
+    /// value clear of them all) that gets deeper than the graze depth before
+    /// the limit; grazes on the way are passed over in turn, up to
+    /// [`GRAZES_PASSED`] of them.
+    fn deep_past_graze(
+        &mut self,
+        ji: usize,
+        (pairs, grazed): (&[PairTest], PairTest),
+        motions: &HashMap<usize, Motion>,
+        (r, free, limit, end): (f64, f64, f64, f64),
+        (graze, per_unit): (f64, f64),
+    ) -> Option<Contact> {
+        let mut passed = vec![grazed];
+        let mut from = free;
+        for _ in 0..GRAZES_PASSED {
+            let others: Vec<PairTest> = pairs
+                .iter()
+                .copied()
+                .filter(|p| !passed.contains(p))
+                .collect();
+            let (q, hit) = self
+                .first_contact(ji, &others, motions, from, limit, per_unit)
+                .hit?;
+            let slack = CLASSIFY_SLACK * self.tol_w as f64 * per_unit;
+            if (limit - q).abs() <= slack {
+                return None;
+            }
+            let depth = self.penetration(
+                ji,
+                &others,
+                (r, limit, end),
+                (q, hit.test, hit.by_sheet_depth()),
+                (graze, per_unit),
+                Extent::UntilClassed,
+            );
+            if depth.q_beyond_graze.is_some() || self.contained_at_rest(hit.test) {
+                return Some(self.describe(ji, q, &hit));
+            }
+            passed.push(hit.test);
+            from = q;
+        }
+        None
     }
 
     /// Whether one link of `test`'s pair lies wholly inside the other's closed
@@ -1376,7 +1465,7 @@ impl JointContext<'_> {
         ji: usize,
         pairs: &[PairTest],
         (r, limit, end): (f64, f64, f64),
-        (qc, test): (f64, PairTest),
+        (qc, test, by_sheet_depth): (f64, PairTest, bool),
         (graze, per_unit): (f64, f64),
         extent: Extent,
     ) -> Penetration {
@@ -1411,13 +1500,24 @@ impl JointContext<'_> {
             _ => false,
         };
         let sides = touching.then(|| self.reference.to_vec());
-        let from = if touching { r } else { q_free };
-        let extra = self
-            .world
-            .sheet_pair_here(a, b, near, tol, 2.0 * tol, sides.as_deref())
-            .map(|sp| (sp, from, dir));
-        // The bound the sweep samples by: no surface point moves faster.
-        let speed = 1.0 / per_unit;
+        // A contact the rest pair's own depth found is measured by it up to the
+        // limit; its points can leave its view past a sheet's rim (a lid folded
+        // back past its limit), so the sides from just before take over past the
+        // limit only. Before it they would count a point that went in through one
+        // face of a soup and out through another as still in (a dishwasher's lip
+        // against its door's hinge edge: 1.9 cm where it dips 6 mm).
+        let from = match (by_sheet_depth, touching) {
+            (true, _) => limit,
+            (false, true) => r,
+            (false, false) => q_free,
+        };
+        let extra = if by_sheet_depth && extent == Extent::UntilClassed {
+            None
+        } else {
+            self.world
+                .sheet_pair_here(a, b, near, tol, 2.0 * tol, sides.as_deref())
+                .map(|sp| (sp, from, dir))
+        };
         let tol_q = tol * per_unit;
         let moving = self.kin.moving_links(ji);
         let mut out = Penetration::default();
@@ -1430,38 +1530,45 @@ impl JointContext<'_> {
         }
         samples.sort_by(|x, y| ((x - qc) * dir).total_cmp(&((y - qc) * dir)));
         let mut prev: Option<(f64, f64)> = None;
-        // Faces are searched `reach` past each point, enough to class the contact; a
-        // depth that fills half of it is measured again farther out, so that a part passing
-        // through reads its true depth (up to the moving part's size), not the reach.
+        // A depth that fills half the first reach is measured again farther out, so
+        // that a part passing through reads its true depth (up to the moving part's
+        // size), not the reach.
         let deepest = self.moving_diagonal(&moving).max(reach);
-        // Classing asks only whether some point gets deeper than the graze depth:
-        // shallower ones are not looked at, and count as that deep for the reach.
+        // Classing asks only whether some point gets deeper than the graze depth.
         let floor = match extent {
             Extent::Search => 0.0,
             Extent::UntilClassed => graze_w,
         };
+        // Each point followed from sample to sample, as deep as it is however far it
+        // went ([`depth::Trail`]; the samples lie well under half a turn apart).
+        let mut trails: Vec<[depth::Trail; 2]> = std::iter::repeat_with(Default::default)
+            .take(sheets.len() + 1)
+            .collect();
         for q in samples {
             if extent == Extent::UntilClassed && (past(q) || out.q_beyond_graze.is_some()) {
                 break;
             }
-            // A part folded flat 4 cm through a wall is 4 cm past every face, beyond the
-            // first reach. A point that counted at the last sample is at most its travel
-            // since deeper; one that starts to count (its foot comes onto a face it had
-            // crossed) can be deeper still, so look as far as that travel, but no farther
-            // than twice the last depth and the first reach (the travel alone would look
-            // centimetres past every face of a long arm swept through a turn).
-            let r = prev.map_or(reach, |(p, d)| {
-                (d + speed * (q - p).abs() + tol)
-                    .min(2.0 * (d + reach))
-                    .max(reach)
-                    .min(deepest)
-            });
-            let (mut d, mut pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), (r, floor));
-            let mut r = r;
-            // Half the reach already: a deeper point may lie past it.
-            while d >= 0.5 * r && r < deepest {
+            let mut r = reach;
+            let (mut d, mut pair) = self.depth_at(
+                ji,
+                q,
+                (&sheets, extra.as_ref()),
+                [r, floor],
+                Some(&mut trails),
+            );
+            // The first sample looks `reach` past each face, and farther while a point
+            // fills half of it (a part folded flat 4 cm through a wall is 4 cm past every
+            // face); the samples after follow each point.
+            while prev.is_none() && d >= 0.5 * r && r < deepest {
                 r = (4.0 * r).min(deepest);
-                (d, pair) = self.depth_at(ji, q, &sheets, extra.as_ref(), (r, floor));
+                trails.iter_mut().for_each(|t| *t = Default::default());
+                (d, pair) = self.depth_at(
+                    ji,
+                    q,
+                    (&sheets, extra.as_ref()),
+                    [r, floor],
+                    Some(&mut trails),
+                );
             }
             if pair.is_none() {
                 // Nothing deeper than the floor: as deep as it, for the reach onward.
@@ -1494,7 +1601,7 @@ impl JointContext<'_> {
                     }
                     let mid = 0.5 * (lo + hi);
                     if self
-                        .depth_at(ji, mid, &sheets, extra.as_ref(), (reach, 0.0))
+                        .depth_at(ji, mid, (&sheets, extra.as_ref()), [reach, 0.0], None)
                         .0
                         > graze_w
                     {
@@ -2072,6 +2179,9 @@ impl JointContext<'_> {
         mut hit: Hit,
     ) -> Bracket {
         let mut q = self.reference.to_vec();
+        // The probe that fired last is asked first: it mostly fires again, and a
+        // colliding value then costs one probe instead of all before it.
+        let mut order = probes.to_vec();
         while (hit_q - free).abs() > RESOLUTION {
             let mid = 0.5 * (free + hit_q);
             if mid == free || mid == hit_q {
@@ -2079,9 +2189,15 @@ impl JointContext<'_> {
             }
             q[ji] = mid;
             self.world.pose_links(&q);
-            match self.colliding(probes) {
+            match self.colliding(&order) {
                 Some(h) => {
                     hit_q = mid;
+                    if let Some(i) = order
+                        .iter()
+                        .position(|p| p.pair == h.test && p.kind == h.kind)
+                    {
+                        order[..=i].rotate_right(1);
+                    }
                     hit = h;
                 }
                 None => free = mid,
@@ -2271,7 +2387,8 @@ impl JointContext<'_> {
     /// move at most a step between samples, so a crossing is seen before it
     /// gets deeper than the tolerance plus a step.
     fn sheet_reach(&self) -> f64 {
-        self.tol_w as f64 + 2.0 * self.step_w
+        let tol = self.tol_w as f64;
+        tol + 2.0 * self.step_w.max(2.0 * tol)
     }
 
     fn colliding(&mut self, probes: &[Probe]) -> Option<Hit> {
@@ -2287,11 +2404,14 @@ impl JointContext<'_> {
                 ProbeKind::Depth { a, b, rest, mover } => self.depth_grew(a, b, rest, mover),
                 ProbeKind::Sheet { sheet } => self
                     .world
-                    .sheet_depth(sheet, [tol as f64, reach], tol as f64)
+                    .sheet_depth(sheet, [tol as f64, reach], tol as f64, None)
                     .is_some(),
             };
             if hit {
-                return Some(Hit { test: p.pair });
+                return Some(Hit {
+                    test: p.pair,
+                    kind: p.kind,
+                });
             }
         }
         None
@@ -2357,7 +2477,7 @@ impl JointContext<'_> {
             PairTest::Sheet(_, _, k) => {
                 let reach = self.sheet_reach();
                 let tol = self.tol_w as f64;
-                match self.world.sheet_depth(k, [tol, reach], tol) {
+                match self.world.sheet_depth(k, [tol, reach], tol, None) {
                     Some(d) => {
                         let s = self.world.scale;
                         Some([d.at.x / s, d.at.y / s, d.at.z / s])

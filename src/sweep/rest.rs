@@ -69,7 +69,6 @@ pub fn measure(
     b: usize,
     tolerance_world: f32,
     contained: bool,
-    sheets: bool,
 ) -> RestContact {
     let names = [
         world.kin.link_names[a].clone(),
@@ -158,7 +157,7 @@ pub fn measure(
     // Open shells that no erosion separates: measured by how far points of
     // each cross the other's sheets (the band is twice the tolerance wide, so
     // float noise at distance ≈ tol does not decide which faces are in it).
-    let sheet = if sheets && erosion.is_none() && rest_depths.is_none() {
+    let sheet = if erosion.is_none() && rest_depths.is_none() {
         let t = tolerance_world as f64;
         world.add_sheet_pair(a, b, 2.0 * tolerance_world, t, 2.0 * t)
     } else {

@@ -59,10 +59,10 @@ pub static REST_PAIR_UNCHECKED: Rule = Rule {
     code: "C008",
     name: "rest-pair-unchecked",
     severity: Severity::Warning,
-    summary: "Two links overlap at rest as open shells in a way the sweep cannot measure, so they are not tested against each other.",
-    why: "Open shells (most PartNet meshes) have no inside: no erosion separates the pair and no vertex lies deep in anything, so articheck cannot tell a growing overlap from the rest one. Rather than guess (an open-shell door's hinge edge grazing its frame would read as a collision), it leaves the pair out of the sweep, and says so: a collision between these two links, such as a door swung through its own body, goes unreported.",
-    example: "a PartNet microwave door whose open-shell panel cuts through the body's front frame at rest",
-    fix: "Give the links closed (watertight) collision meshes, or move the part so it only touches the other link at rest; either makes the pair measurable.",
+    summary: "Two links touch or overlap at rest in a way none of the sweep's measures covers, so they are not tested against each other.",
+    why: "A rest pair is swept by erosion (closed parts that a thin shave separates), by vertex depth (closed parts whose vertices lie inside the other), or, for open shells, by how far each one's points cross the other's sheets. When none applies (for example a link whose triangles near the other are all degenerate, so there is no sheet to cross), articheck cannot tell a growing overlap from the rest one, and leaves the pair out rather than guess: a collision between these two links goes unreported.",
+    example: "a link whose only triangles near its neighbour have zero area",
+    fix: "Clean the mesh (drop degenerate triangles, give the part real faces near the contact), or move the part so it only touches the other link at rest.",
 };
 
 pub static CONTACT_GRAZE: Rule = Rule {
@@ -244,11 +244,11 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
         };
         let depths = s.penetration.as_ref().unwrap_or(&flat);
         let limits = s.limits();
-        for (dir, status, contact, declared, class, depth, blocker) in [
+        for (dir, status, (contact, deeper), declared, class, depth, blocker) in [
             (
                 "upper",
                 s.status.upper,
-                &s.first_contact.upper,
+                (&s.first_contact.upper, &s.deep_contact.upper),
                 limits.map(|d| d[1]),
                 classes.upper,
                 &depths.upper,
@@ -257,7 +257,7 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
             (
                 "lower",
                 s.status.lower,
-                &s.first_contact.lower,
+                (&s.first_contact.lower, &s.deep_contact.lower),
                 limits.map(|d| d[0]),
                 classes.lower,
                 &depths.lower,
@@ -296,16 +296,26 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                     subject.clone(),
                     limit_span,
                     format!(
-                        "joint `{}`: {declared_text} passes through geometry; `{}` first touches `{}` at q = {:.6} (point {:.4} {:.4} {:.4}){}{opens}",
+                        "joint `{}`: {declared_text} passes through geometry; `{}` first touches `{}` at q = {:.6} (point {:.4} {:.4} {:.4}){}{}{opens}",
                         s.joint, c.links[0], c.links[1], c.q, c.point[0], c.point[1], c.point[2],
                         if s.penetration.is_some() {
                             let before = if limits.is_some() { "before the limit" } else { "within the turn" };
                             format!(", {:.3e} deep at most {before}", depth.max_depth)
                         } else {
                             String::new()
-                        }
+                        },
+                        deeper.as_ref().map_or(String::new(), |d| format!(
+                            ", a graze; then `{}` meets `{}` at q = {:.6} (point {:.4} {:.4} {:.4}) and gets deeper than the graze depth",
+                            d.links[0], d.links[1], d.q, d.point[0], d.point[1], d.point[2]
+                        ))
                     ),
-                    Some(limit_hint(asset, s, c, depth.q_beyond_graze.unwrap_or(c.q), dir)),
+                    Some(limit_hint(
+                        asset,
+                        s,
+                        c,
+                        deeper.as_ref().map(|d| d.q).or(depth.q_beyond_graze).unwrap_or(c.q),
+                        dir,
+                    )),
                 ),
                 (Status::BlockedAtReference, Some(c)) => push(
                     &BLOCKED_AT_REFERENCE,

@@ -469,9 +469,10 @@ impl World {
         sp: &super::depth::SheetPair,
         [tol, reach]: [f64; 2],
         floor: f64,
+        trails: Option<&mut [super::depth::Trail; 2]>,
     ) -> Option<super::depth::Deepest> {
         let (pa, pb, path) = self.posed(sp)?;
-        sp.deepest(&pa, &pb, path, [tol, reach], floor)
+        sp.deepest(&pa, &pb, path, [tol, reach], floor, trails)
     }
 
     /// Measures the open-shell rest pair `a`–`b` by depth at the current poses:
@@ -506,9 +507,10 @@ impl World {
         i: usize,
         tol_reach: [f64; 2],
         floor: f64,
+        trails: Option<&mut [super::depth::Trail; 2]>,
     ) -> Option<super::depth::Deepest> {
         self.pair_tests += 1;
-        self.loose_sheet_depth(self.sheet_pairs.get(i)?, tol_reach, floor)
+        self.loose_sheet_depth(self.sheet_pairs.get(i)?, tol_reach, floor, trails)
     }
 
     /// How far (radians of a turn, world units of a slide) the one joint
@@ -944,8 +946,16 @@ impl World {
     /// Direct surface test of two copies at the last poses.
     pub fn intersects(&mut self, a: usize, va: Variant, b: usize, vb: Variant) -> bool {
         self.pair_tests += 1;
+        // The parts of a rest pair resting on each other touch by design: only
+        // passing through counts for them (two doors on one hinge line slide on
+        // each other's edges in one plane as either turns).
+        let rest_part = |v| matches!(v, Variant::RestPartFor(_) | Variant::OtherPartFor(_));
+        let meet = match rest_part(va) || rest_part(vb) {
+            true => super::exact::meshes_cross,
+            false => super::exact::meshes_intersect,
+        };
         self.posed_meshes((a, va), (b, vb))
-            .is_some_and(|(ma, pa, mb, pb)| super::exact::meshes_intersect(ma, &pa, mb, &pb))
+            .is_some_and(|(ma, pa, mb, pb)| meet(ma, &pa, mb, &pb))
     }
 
     /// Whether the plain meshes of `a` and `b` come within `d` (world units) of
