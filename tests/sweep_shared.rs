@@ -220,6 +220,63 @@ fn depth_options() -> SweepOptions {
     }
 }
 
+/// By default every rest pair of every shared asset is measured and tested:
+/// no C008, every pair has a measure, and some sweep of a joint that moves one
+/// of its links relative to the other tests it (the broad phase leaves a pair
+/// out only when its links cannot come near each other). Before, 16 of the 22
+/// assets left the pair that matters most, a door or drawer against its own
+/// body, out of every sweep.
+#[test]
+fn by_default_every_rest_pair_on_every_shared_asset_is_measured_and_tested() {
+    let Some(root) = common::shared_assets() else {
+        return;
+    };
+    let files = urdfs(&root);
+    let reports: Vec<AssetReport> = on_two_threads(&files, sweep);
+    let mut pairs = 0;
+    for r in &reports {
+        let name = r.asset.display();
+        assert!(
+            r.diagnostics.iter().all(|d| d.code != "C008"),
+            "{name}: {:?}",
+            r.diagnostics
+        );
+        let sweep = r
+            .sweep
+            .as_ref()
+            .unwrap_or_else(|| panic!("{name}: no sweep"));
+        for rc in &sweep.rest_contacts {
+            assert!(
+                (rc.tracked && rc.measure != "none") || rc.contained,
+                "{name}: rest pair {:?} not measured ({})",
+                rc.links,
+                rc.measure
+            );
+            let (a, b) = rc.index;
+            // Swept (a mimic follower moves with its leader's sweep), moving one
+            // of the two (or both, a follower turning one against the other).
+            let moves = |s: &&JointSweep| {
+                s.samples > 0 && rc.links.iter().any(|l| s.moving_links.contains(l))
+            };
+            if !sweep.sweeps.iter().any(|s| moves(&s)) {
+                continue;
+            }
+            let tested = sweep.sweeps.iter().filter(moves).any(|s| {
+                s.tested
+                    .iter()
+                    .any(|&[x, y]| (x, y) == (a, b) || (y, x) == (a, b))
+            });
+            assert!(
+                tested,
+                "{name}: rest pair {:?} is tested by none of its sweeps",
+                rc.links
+            );
+            pairs += 1;
+        }
+    }
+    assert!(pairs >= 110, "{pairs} rest pairs tested");
+}
+
 /// Under `--depth`, open-shell rest pairs are measured by how far points cross
 /// each other's sheets instead of being left out: no C008 on any shared asset,
 /// every rest pair has a measure, and every depth reported is a finite number
