@@ -417,6 +417,7 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
         near_at_rest.as_deref(),
         tol_w,
     );
+    world.watch_sheet_pairs();
     let links = kin.link_names.len();
     let neighbours = |pairs: &mut dyn Iterator<Item = (usize, usize)>| {
         let mut by_link = vec![Vec::new(); links];

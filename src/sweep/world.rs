@@ -163,6 +163,23 @@ pub struct World {
     /// Open-shell rest pairs measured by depth ([`super::depth`]).
     /// Shared by the world's forks: built once, before the sweeps.
     pub sheet_pairs: Vec<std::sync::Arc<super::depth::SheetPair>>,
+    /// Sheet pairs added but not yet watching their points
+    /// ([`World::watch_sheet_pairs`]).
+    pending_sheets: Vec<PendingSheet>,
+}
+
+/// An open-shell rest pair whose bands and sides are taken at the reference,
+/// waiting to sample and settle its points (most of its cost, and independent
+/// of every other pair's).
+struct PendingSheet {
+    a: usize,
+    b: usize,
+    bands: [TriMesh; 2],
+    a_to_b: DAffine3,
+    centroids: [DVec3; 2],
+    /// Tolerance, point spacing and reach (world units).
+    tol_spacing_reach: [f64; 3],
+    rest_values: Vec<f64>,
 }
 
 impl World {
@@ -227,6 +244,7 @@ impl World {
             pair_tests: 0,
             contain_margin: 0.0,
             sheet_pairs: Vec::new(),
+            pending_sheets: Vec::new(),
         })
     }
 
@@ -255,6 +273,7 @@ impl World {
             pair_tests: self.pair_tests,
             contain_margin: self.contain_margin,
             sheet_pairs: self.sheet_pairs.clone(),
+            pending_sheets: Vec::new(),
         }
     }
 
@@ -495,9 +514,56 @@ impl World {
                 .and_then(|s| s.as_trimesh().cloned())
         };
         let bands = [band(self, a, b)?, band(self, b, a)?];
-        let pair = self.sheet_pair(a, b, bands, near, tol, spacing)?;
-        self.sheet_pairs.push(std::sync::Arc::new(pair));
-        Some(self.sheet_pairs.len() - 1)
+        let (_, _) = (self.part_mesh(a)?, self.part_mesh(b)?);
+        self.pending_sheets.push(PendingSheet {
+            a,
+            b,
+            bands,
+            a_to_b: self.poses64[b]?.inverse() * self.poses64[a]?,
+            centroids: [self.centroid(a)?, self.centroid(b)?],
+            tol_spacing_reach: [tol, spacing, tol + near as f64],
+            rest_values: self.kin.resolve(self.link_poses.values()),
+        });
+        Some(self.sheet_pairs.len() + self.pending_sheets.len() - 1)
+    }
+
+    /// Lets the sheet pairs added since watch their points, in parallel: each
+    /// samples its bands and settles every point's depth at rest.
+    pub fn watch_sheet_pairs(&mut self) {
+        use rayon::prelude::*;
+        let pending = std::mem::take(&mut self.pending_sheets);
+        let count = pending.len();
+        // The world is not shared between threads; the meshes are.
+        let jobs: Vec<(PendingSheet, [&TriMesh; 2])> = pending
+            .into_iter()
+            .filter_map(|p| {
+                let parts = [self.part_mesh(p.a)?, self.part_mesh(p.b)?];
+                Some((p, parts))
+            })
+            .collect();
+        // Indices were handed out as the pairs were added: none may drop out.
+        debug_assert_eq!(jobs.len(), count);
+        let built: Vec<super::depth::SheetPair> = jobs
+            .into_par_iter()
+            .map(|(p, parts)| {
+                let [tol, spacing, reach] = p.tol_spacing_reach;
+                let mut pair = super::depth::SheetPair::new(
+                    p.a,
+                    p.b,
+                    p.bands,
+                    parts,
+                    p.centroids,
+                    &p.a_to_b,
+                    tol,
+                    spacing,
+                    reach,
+                );
+                pair.rest_values = p.rest_values;
+                pair
+            })
+            .collect();
+        self.sheet_pairs
+            .extend(built.into_iter().map(std::sync::Arc::new));
     }
 
     /// The deepest excess crossing of sheet pair `i` at the last poses, in world
