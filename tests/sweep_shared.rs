@@ -134,8 +134,9 @@ fn on_two_threads<T: Send>(files: &[PathBuf], f: impl Fn(&Path) -> T + Sync) -> 
 /// and no other; under `certify` every direction says whether it is proven,
 /// and why not when it is not, with the stretch it left to samples inside
 /// the searched range. The proof must hold on a good share of the corpus:
-/// 117 of its 242 directions when this was written (the rest are mostly
-/// C008 pairs nothing tests, and flush parts sliding on each other).
+/// 107 of its 242 directions when this was written (the rest are mostly
+/// flush open-shell parts sliding on each other, and robot links overlapping
+/// around their joints).
 #[test]
 fn an_eighth_of_the_tolerance_step_finds_the_default_first_contacts_and_certify_says_why_not() {
     let Some(root) = common::shared_assets() else {

@@ -100,6 +100,9 @@ pub const PAST_LIMIT_TOLERANCES: f64 = 20.0;
 /// Bisection stops when the bracket is narrower than this (rad, or asset units).
 pub const RESOLUTION: f64 = 1e-9;
 
+/// The default step, in tolerances ([`SweepOptions::step`]).
+const DEFAULT_STEP: f64 = 2.0;
+
 /// How many grazes of other pairs the search for a deeper contact past a
 /// grazing first contact passes over before it stops looking.
 const GRAZES_PASSED: usize = 4;
@@ -396,7 +399,7 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
     let tolerance = options.tolerance.unwrap_or(DEFAULT_TOLERANCE * diagonal);
     let mut world = World::build(asset, diagonal)?;
     let tol_w = (tolerance * world.scale) as f32;
-    let step_w = options.step.unwrap_or(2.0 * tolerance) * world.scale;
+    let step_w = options.step.unwrap_or(DEFAULT_STEP * tolerance) * world.scale;
     world.contain_margin = tol_w;
     world.set_configuration(&reference);
     let rigid = rigid_groups(kin);
@@ -2386,10 +2389,13 @@ impl JointContext<'_> {
 
     /// How far past its allowance a watched point is looked for: a point can
     /// move at most a step between samples, so a crossing is seen before it
-    /// gets deeper than the tolerance plus a step.
+    /// gets deeper than the tolerance plus a step. Never less than at the
+    /// default step: the reach is part of what the measure counts (a face
+    /// farther than it is not looked at), and a finer step is to sample the
+    /// same measure more closely, not to measure less.
     fn sheet_reach(&self) -> f64 {
         let tol = self.tol_w as f64;
-        tol + 2.0 * self.step_w.max(2.0 * tol)
+        tol + 2.0 * self.step_w.max(DEFAULT_STEP * tol)
     }
 
     fn colliding(&mut self, probes: &[Probe]) -> Option<Hit> {
