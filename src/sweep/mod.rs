@@ -1543,8 +1543,9 @@ impl JointContext<'_> {
             Extent::Search => 0.0,
             Extent::UntilClassed => graze_w,
         };
-        // Each point followed from sample to sample, as deep as it is however far it
-        // went ([`depth::Trail`]; the samples lie well under half a turn apart).
+        // Each point followed from sample to sample, looked for as far behind the faces
+        // it went through as it can have got since ([`depth::Trail`]; the samples lie
+        // well under half a turn apart).
         let mut trails: Vec<[depth::Trail; 2]> = std::iter::repeat_with(Default::default)
             .take(sheets.len() + 1)
             .collect();
