@@ -1141,21 +1141,15 @@ impl JointContext<'_> {
                         ji,
                         &pairs,
                         (r, limit, end),
-                        (q, hit.test, hit.by_sheet_depth()),
+                        (q, &hit),
                         (graze, per_unit),
                         extent,
                     );
-                    // Deeper than the graze depth before the limit (classing stops
-                    // at the limit, so any depth it found is).
-                    let deep = match extent {
-                        Extent::Search => depths[d].max_depth > graze,
-                        Extent::UntilClassed => depths[d].q_beyond_graze.is_some(),
-                    };
                     classes[d] = match before_limit {
                         false => ContactClass::None,
-                        // `--graze 0`: every contact counts, flush ones too.
-                        true if graze <= 0.0 || deep => ContactClass::PassesThrough,
-                        true if self.contained_at_rest(hit.test) => ContactClass::PassesThrough,
+                        true if self.passes_through(&depths[d], extent, hit.test, graze) => {
+                            ContactClass::PassesThrough
+                        }
                         true => ContactClass::Graze,
                     };
                     if classes[d] == ContactClass::Graze {
@@ -1421,21 +1415,42 @@ impl JointContext<'_> {
             if (limit - q).abs() <= slack {
                 return None;
             }
+            let extent = Extent::UntilClassed;
             let depth = self.penetration(
                 ji,
                 &others,
                 (r, limit, end),
-                (q, hit.test, hit.by_sheet_depth()),
+                (q, &hit),
                 (graze, per_unit),
-                Extent::UntilClassed,
+                extent,
             );
-            if depth.q_beyond_graze.is_some() || self.contained_at_rest(hit.test) {
+            if self.passes_through(&depth, extent, hit.test, graze) {
                 return Some(self.describe(ji, q, &hit));
             }
             passed.push(hit.test);
             from = q;
         }
         None
+    }
+
+    /// Whether a contact of pair test `test`, measured as `depth` (to `extent`),
+    /// passes through rather than grazes: deeper than the graze depth before the
+    /// limit (classing stops at the limit, so any depth it found is), or any
+    /// contact with `--graze 0`, or one of a pair one of whose links lies inside
+    /// the other at rest.
+    fn passes_through(
+        &mut self,
+        depth: &Penetration,
+        extent: Extent,
+        test: PairTest,
+        graze: f64,
+    ) -> bool {
+        let deep = match extent {
+            Extent::Search => depth.max_depth > graze,
+            Extent::UntilClassed => depth.q_beyond_graze.is_some(),
+        };
+        // `--graze 0`: every contact counts, flush ones too.
+        graze <= 0.0 || deep || self.contained_at_rest(test)
     }
 
     /// Whether one link of `test`'s pair lies wholly inside the other's closed
@@ -1454,7 +1469,7 @@ impl JointContext<'_> {
         self.world.contains(a, b)
     }
 
-    /// Depth along one direction from its first contact `(qc, test)` to the
+    /// Depth along one direction from its first contact `(qc, hit)` to the
     /// end of the search: sampled at [`PROFILE_SAMPLES`] values and the limit,
     /// and the value where it first exceeds `graze` refined by bisection (to an
     /// eighth of the tolerance travel; `per_unit`: joint travel per world unit
@@ -1469,10 +1484,11 @@ impl JointContext<'_> {
         ji: usize,
         pairs: &[PairTest],
         (r, limit, end): (f64, f64, f64),
-        (qc, test, by_sheet_depth): (f64, PairTest, bool),
+        (qc, hit): (f64, &Hit),
         (graze, per_unit): (f64, f64),
         extent: Extent,
     ) -> Penetration {
+        let (test, by_sheet_depth) = (hit.test, hit.by_sheet_depth());
         let dir = (end - r).signum();
         let scale = self.world.scale;
         let graze_w = graze * scale;

@@ -182,6 +182,32 @@ struct PendingSheet {
     rest_values: Vec<f64>,
 }
 
+impl PendingSheet {
+    /// The two links' whole meshes in `world`, whose solids decide which
+    /// crossings are entries.
+    fn parts_in<'w>(&self, world: &'w World) -> Option<[&'w TriMesh; 2]> {
+        Some([world.part_mesh(self.a)?, world.part_mesh(self.b)?])
+    }
+
+    /// Samples the bands and settles every point's depth at rest.
+    fn watch(self, parts: [&TriMesh; 2]) -> super::depth::SheetPair {
+        let [tol, spacing, reach] = self.tol_spacing_reach;
+        let mut pair = super::depth::SheetPair::new(
+            self.a,
+            self.b,
+            self.bands,
+            parts,
+            self.centroids,
+            &self.a_to_b,
+            tol,
+            spacing,
+            reach,
+        );
+        pair.rest_values = self.rest_values;
+        pair
+    }
+}
+
 impl World {
     /// `None` when the asset has no kinematic tree.
     pub fn build(asset: &Asset, diagonal: f64) -> Option<World> {
@@ -393,22 +419,32 @@ impl World {
         tol: f64,
         spacing: f64,
     ) -> Option<super::depth::SheetPair> {
-        let a_to_b = self.poses64[b]?.inverse() * self.poses64[a]?;
-        let centroids = [self.centroid(a)?, self.centroid(b)?];
-        let parts = [self.part_mesh(a)?, self.part_mesh(b)?];
-        let mut pair = super::depth::SheetPair::new(
+        let pending = self.pending_sheet(a, b, bands, near, [tol, spacing])?;
+        let parts = pending.parts_in(self)?;
+        Some(pending.watch(parts))
+    }
+
+    /// What [`World::sheet_pair`] takes from the current poses before its points
+    /// are sampled and settled; `None` when either link has no mesh or pose.
+    fn pending_sheet(
+        &self,
+        a: usize,
+        b: usize,
+        bands: [TriMesh; 2],
+        near: f32,
+        [tol, spacing]: [f64; 2],
+    ) -> Option<PendingSheet> {
+        let pending = PendingSheet {
             a,
             b,
             bands,
-            parts,
-            centroids,
-            &a_to_b,
-            tol,
-            spacing,
-            tol + near as f64,
-        );
-        pair.rest_values = self.kin.resolve(self.link_poses.values());
-        Some(pair)
+            a_to_b: self.poses64[b]?.inverse() * self.poses64[a]?,
+            centroids: [self.centroid(a)?, self.centroid(b)?],
+            tol_spacing_reach: [tol, spacing, tol + near as f64],
+            rest_values: self.kin.resolve(self.link_poses.values()),
+        };
+        pending.parts_in(self)?;
+        Some(pending)
     }
 
     /// How `a` and `b` moved relative to each other since joint values `rest`
@@ -514,16 +550,8 @@ impl World {
                 .and_then(|s| s.as_trimesh().cloned())
         };
         let bands = [band(self, a, b)?, band(self, b, a)?];
-        let (_, _) = (self.part_mesh(a)?, self.part_mesh(b)?);
-        self.pending_sheets.push(PendingSheet {
-            a,
-            b,
-            bands,
-            a_to_b: self.poses64[b]?.inverse() * self.poses64[a]?,
-            centroids: [self.centroid(a)?, self.centroid(b)?],
-            tol_spacing_reach: [tol, spacing, tol + near as f64],
-            rest_values: self.kin.resolve(self.link_poses.values()),
-        });
+        let pending = self.pending_sheet(a, b, bands, near, [tol, spacing])?;
+        self.pending_sheets.push(pending);
         Some(self.sheet_pairs.len() + self.pending_sheets.len() - 1)
     }
 
@@ -537,7 +565,7 @@ impl World {
         let jobs: Vec<(PendingSheet, [&TriMesh; 2])> = pending
             .into_iter()
             .filter_map(|p| {
-                let parts = [self.part_mesh(p.a)?, self.part_mesh(p.b)?];
+                let parts = p.parts_in(self)?;
                 Some((p, parts))
             })
             .collect();
@@ -545,22 +573,7 @@ impl World {
         debug_assert_eq!(jobs.len(), count);
         let built: Vec<super::depth::SheetPair> = jobs
             .into_par_iter()
-            .map(|(p, parts)| {
-                let [tol, spacing, reach] = p.tol_spacing_reach;
-                let mut pair = super::depth::SheetPair::new(
-                    p.a,
-                    p.b,
-                    p.bands,
-                    parts,
-                    p.centroids,
-                    &p.a_to_b,
-                    tol,
-                    spacing,
-                    reach,
-                );
-                pair.rest_values = p.rest_values;
-                pair
-            })
+            .map(|(p, parts)| p.watch(parts))
             .collect();
         self.sheet_pairs
             .extend(built.into_iter().map(std::sync::Arc::new));
