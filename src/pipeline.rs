@@ -39,20 +39,32 @@ pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Opt
         }
     };
     let t_load = t0.elapsed();
-    let mut diagnostics = checks::run_all(&asset);
-    // Measured with the sweep only: each joint's moving part is its whole subtree, so
-    // on long chains this is quadratic, and `--no-sweep` promises the linear static
-    // checks (tests/scale.rs).
-    let alignments = match &options.sweep {
-        Some(_) => crate::snap::align_asset(&asset, &options.snap),
-        None => Vec::new(),
-    };
-    let t_checks = t0.elapsed() - t_load;
-    let sweep = options
-        .sweep
-        .as_ref()
-        .filter(|_| asset.over_limit.is_none())
-        .and_then(|o| sweep::sweep_asset(&asset, o));
+    // The static checks and the snap need nothing of the sweep: they run beside it, on
+    // the cores its serial setup leaves idle. Each stage's time is its own.
+    let ((mut diagnostics, alignments, t_checks), (sweep, t_sweep)) = rayon::join(
+        || {
+            let t = Instant::now();
+            let diagnostics = checks::run_all(&asset);
+            // Measured with the sweep only: each joint's moving part is its whole
+            // subtree, so on long chains this is quadratic, and `--no-sweep` promises
+            // the linear static checks (tests/scale.rs).
+            let alignments = match &options.sweep {
+                Some(_) => crate::snap::align_asset(&asset, &options.snap),
+                None => Vec::new(),
+            };
+            (diagnostics, alignments, t.elapsed())
+        },
+        || {
+            let t = Instant::now();
+            let sweep = options
+                .sweep
+                .as_ref()
+                .filter(|_| asset.over_limit.is_none())
+                .and_then(|o| sweep::sweep_asset(&asset, o));
+            (sweep, t.elapsed())
+        },
+    );
+    let t_rules = Instant::now();
     if let Some(s) = &sweep {
         diagnostics.extend(sweep::rules::diagnostics(&asset, s));
     }
@@ -62,7 +74,7 @@ pub fn check_file_keep(path: &Path, options: &CheckOptions) -> (AssetReport, Opt
         sweep.as_ref(),
         &options.snap,
     ));
-    let t_sweep = t0.elapsed() - t_load - t_checks;
+    let t_sweep = t_sweep + t_rules.elapsed();
     let dynamics = options.simulate.as_ref().and_then(|o| {
         let facts = sweep.as_ref().map(|s| crate::sim::SweepFacts {
             rest_contacts: s.rest_contacts.iter().map(|r| r.links.clone()).collect(),

@@ -472,6 +472,7 @@ pub fn sweep_asset(asset: &Asset, options: &SweepOptions) -> Option<SweepReport>
             step_w,
             options,
             memos: HashMap::new(),
+            last_search: None,
         };
         ctx.sweep(ji, j, d)
     });
@@ -764,6 +765,17 @@ struct JointContext<'a> {
     /// Per vertex-depth rest pair (by rest index), how far its vertices are
     /// from counting.
     memos: HashMap<usize, world::DepthMemo>,
+    /// The last search [`JointContext::first_hit`] made.
+    last_search: Option<LastSearch>,
+}
+
+/// What [`JointContext::first_hit`] searched (pairs, stretch, every joint's reference)
+/// and found.
+struct LastSearch {
+    pairs: Vec<PairTest>,
+    stretch: (f64, f64),
+    reference: Vec<f64>,
+    hit: Option<(f64, Hit)>,
 }
 
 /// How a pair is tested during one joint's sweep.
@@ -884,6 +896,7 @@ struct Reach<'c> {
     travel: f64,
 }
 
+#[derive(Clone, Copy)]
 struct Hit {
     test: PairTest,
     /// The probe that found it.
@@ -1126,7 +1139,7 @@ impl JointContext<'_> {
                             stopper,
                             (&pairs, &moving, &reach),
                             &motions,
-                            (r, limit),
+                            (r, free[d], limit),
                             per_unit,
                         );
                     }
@@ -1223,7 +1236,7 @@ impl JointContext<'_> {
         stopper: usize,
         (pairs, moving, reach): (&[PairTest], &[usize], &Reach),
         motions: &HashMap<usize, Motion>,
-        (r, limit): (f64, f64),
+        (r, free, limit): (f64, f64, f64),
         per_unit: f64,
     ) -> Option<BlockedBy> {
         let k = self.mover(ji, stopper)?;
@@ -1247,25 +1260,25 @@ impl JointContext<'_> {
         let pairs = &self.blocker_pairs(ji, (k, lo, hi), &carried, (pairs, moving, reach));
         // Something `k` does not move stops it as well: no value of `k` clears it (one
         // sweep, where searching `k`'s range would cost dozens).
-        let others: Vec<PairTest> = pairs
-            .iter()
-            .filter(|p| {
-                let (x, y) = p.links();
-                !carried.contains(&x) && !carried.contains(&y)
-            })
-            .copied()
-            .collect();
+        let (theirs, others): (Vec<PairTest>, Vec<PairTest>) = pairs.iter().partition(|p| {
+            let (x, y) = p.links();
+            carried.contains(&x) || carried.contains(&y)
+        });
+        // From the first contact on: the sweep found every pair clear before it. The
+        // search past a graze asks the same of the same pairs when only the stopper's
+        // pair involves `k`.
         if self
-            .first_contact(ji, &others, motions, r, limit, per_unit)
-            .hit
+            .first_hit(ji, &others, motions, (free, limit), per_unit)
             .is_some()
         {
             return verdict(None);
         }
+        // The others are clear whatever `k`'s value (`k` moves neither of their links:
+        // it is no ancestor of `ji`), so each trial value tests only the pairs it moves.
         let clear = |this: &mut Self, v: f64| {
             this.reference[k] = v;
             let hit = this
-                .first_contact(ji, pairs, motions, r, limit, per_unit)
+                .first_contact(ji, &theirs, motions, r, limit, per_unit)
                 .hit;
             this.reference[k] = rk;
             hit.is_none()
@@ -1408,9 +1421,7 @@ impl JointContext<'_> {
                 .copied()
                 .filter(|p| !passed.contains(p))
                 .collect();
-            let (q, hit) = self
-                .first_contact(ji, &others, motions, from, limit, per_unit)
-                .hit?;
+            let (q, hit) = self.first_hit(ji, &others, motions, (from, limit), per_unit)?;
             let slack = CLASSIFY_SLACK * self.tol_w as f64 * per_unit;
             if (limit - q).abs() <= slack {
                 return None;
@@ -2108,6 +2119,35 @@ impl JointContext<'_> {
             }
             last_free = next;
         }
+    }
+
+    /// The first contact of `pairs` from `stretch.0` to `stretch.1`, remembered: a
+    /// direction's blocker search and its search past a graze can ask the same.
+    fn first_hit(
+        &mut self,
+        ji: usize,
+        pairs: &[PairTest],
+        motions: &HashMap<usize, Motion>,
+        stretch: (f64, f64),
+        per_unit: f64,
+    ) -> Option<(f64, Hit)> {
+        if let Some(last) = &self.last_search
+            && last.pairs == pairs
+            && last.stretch == stretch
+            && last.reference == *self.reference
+        {
+            return last.hit;
+        }
+        let hit = self
+            .first_contact(ji, pairs, motions, stretch.0, stretch.1, per_unit)
+            .hit;
+        self.last_search = Some(LastSearch {
+            pairs: pairs.to_vec(),
+            stretch,
+            reference: self.reference.to_vec(),
+            hit,
+        });
+        hit
     }
 
     /// Proves the `active` probes clear from where each is proven up to `b`

@@ -218,23 +218,33 @@ impl World {
         let mut shapes = Vec::new();
         let mut body_of = Vec::new();
         let mut owner = HashMap::new();
-        for link in 0..kin.link_names.len() {
-            let (mesh, from_visual) = asset.collision_mesh(link);
-            // Not welded: separate closed pieces that touch (a carcass's panels) must
-            // keep their own vertices, or erosion and inside tests mix them up.
-            let (v, triangles) = topology::clean(&mesh.vertices, &mesh.triangles);
-            let vertices: Vec<Vec3> = v.iter().map(|p| *p * scale as f32).collect();
-            let closed = topology::is_closed(&triangles);
-            let shape = if triangles.is_empty() {
-                None
-            } else {
-                trimesh(vertices.clone(), triangles.clone(), closed)
-            };
-            let Some(shape) = shape else {
+        // Each link's mesh and its tree are built on their own (most of the setup of
+        // a robot with a dozen meshes), then put in the world in link order.
+        let built: Vec<_> = {
+            use rayon::prelude::*;
+            (0..kin.link_names.len())
+                .into_par_iter()
+                .map(|link| {
+                    let (mesh, from_visual) = asset.collision_mesh(link);
+                    // Not welded: separate closed pieces that touch (a carcass's panels)
+                    // must keep their own vertices, or erosion and inside tests mix them up.
+                    let (v, triangles) = topology::clean(&mesh.vertices, &mesh.triangles);
+                    let vertices: Vec<Vec3> = v.iter().map(|p| *p * scale as f32).collect();
+                    let closed = topology::is_closed(&triangles);
+                    let shape = (!triangles.is_empty())
+                        .then(|| trimesh(vertices.clone(), triangles.clone(), closed))
+                        .flatten()?;
+                    Some((vertices, triangles, closed, from_visual, shape))
+                })
+                .collect()
+        };
+        for link_shape in built {
+            let Some((vertices, triangles, closed, from_visual, shape)) = link_shape else {
                 shapes.push(None);
                 body_of.push(None);
                 continue;
             };
+            let link = shapes.len();
             let body = bodies.insert(RigidBodyBuilder::kinematic_position_based().build());
             let c = colliders.insert_with_parent(sensor(shape.clone()), body, &mut bodies);
             owner.insert(c, (link, Variant::Plain));
