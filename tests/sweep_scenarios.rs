@@ -689,6 +689,13 @@ fn a_drawer_behind_a_door_opens_once_the_door_is_past_the_closed_form_angle() {
         "{}",
         c001.message
     );
+    // Narrowing the drawer's limit to the closed door is not the only fix: the hint
+    // says the limit holds if the door is to be opened first.
+    let hint = c001.hint.as_deref().unwrap_or("");
+    assert!(
+        hint.contains("if `hinge` is meant to be moved out of the way first, the limit is right"),
+        "{hint}"
+    );
 }
 
 /// A 0.2 mm blade on a slide passes a 0.2 mm bar 20.45 mm ahead of it: they

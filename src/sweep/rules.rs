@@ -131,13 +131,24 @@ pub const COPY_COVERAGE: f64 = 0.9;
 fn limit_hint(
     asset: &Asset,
     s: &super::JointSweep,
-    c: &super::Contact,
+    (c, blocker): (&super::Contact, Option<&super::BlockedBy>),
     q: f64,
     dir: &str,
 ) -> String {
     let at = q - (q - s.reference).signum() * s.tolerance_q;
     if s.kind != "continuous" {
-        return format!("set the {dir} limit to about {at:.6} (`articheck calibrate`)");
+        let set = format!("set the {dir} limit to about {at:.6} (`articheck calibrate`)");
+        // A drawer behind a closed door: its limit may be right, and the narrowed
+        // one would stop it there with the door open too.
+        return match blocker {
+            Some(super::BlockedBy {
+                joint,
+                clear_from: Some(_),
+            }) => format!(
+                "if `{joint}` is meant to be moved out of the way first, the limit is right as it is; otherwise {set}, which stops the part there whatever `{joint}` is"
+            ),
+            _ => set,
+        };
     }
     let others = joints_between(asset, &c.links[0], &c.links[1], &s.joint);
     let depends = if others.is_empty() {
@@ -312,7 +323,7 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                     Some(limit_hint(
                         asset,
                         s,
-                        c,
+                        (c, blocker.as_ref()),
                         deeper.as_ref().map(|d| d.q).or(depth.q_beyond_graze).unwrap_or(c.q),
                         dir,
                     )),
