@@ -38,23 +38,6 @@ pub fn plan(report: &SweepReport, margin: Option<f64>) -> Vec<LimitEdit> {
                     if up { c.upper } else { c.lower }
                 })
         };
-        // Where it gets deeper than the graze depth: measured on the first
-        // contact's pair (`--depth`), or another pair's contact past a graze.
-        let deep = |up: bool| {
-            let other = if up {
-                &s.deep_contact.upper
-            } else {
-                &s.deep_contact.lower
-            };
-            let first = s.penetration.as_ref().and_then(|p| {
-                if up {
-                    p.upper.q_beyond_graze
-                } else {
-                    p.lower.q_beyond_graze
-                }
-            });
-            other.as_ref().map(|c| c.q).or(first)
-        };
         for (bound, status, old, free_end, dir, class, deep) in [
             (
                 "upper",
@@ -63,7 +46,7 @@ pub fn plan(report: &SweepReport, margin: Option<f64>) -> Vec<LimitEdit> {
                 free[1],
                 1.0,
                 class(true),
-                deep(true),
+                s.deeper_than_graze_at(true),
             ),
             (
                 "lower",
@@ -72,7 +55,7 @@ pub fn plan(report: &SweepReport, margin: Option<f64>) -> Vec<LimitEdit> {
                 free[0],
                 -1.0,
                 class(false),
-                deep(false),
+                s.deeper_than_graze_at(false),
             ),
         ] {
             // A graze (never deeper than `--graze` up to the limit) keeps its

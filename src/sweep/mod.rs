@@ -204,7 +204,26 @@ const UPPER: usize = 1;
 /// Index of the lower direction.
 const LOWER: usize = 0;
 
+impl<T> From<[T; 2]> for Directions<T> {
+    /// A per-direction array, indexed by [`LOWER`] and [`UPPER`].
+    fn from([lower, upper]: [T; 2]) -> Directions<T> {
+        Directions { upper, lower }
+    }
+}
+
 impl JointSweep {
+    /// Where a direction's contact first gets deeper than the graze depth:
+    /// another pair's contact past a grazing first contact, or, measured with
+    /// `--depth`, the first contact's own pair. The limit `calibrate` sets
+    /// and the one C001's hint names stop there.
+    pub fn deeper_than_graze_at(&self, upper: bool) -> Option<f64> {
+        let (other, own) = match (upper, &self.penetration) {
+            (true, p) => (&self.deep_contact.upper, p.as_ref().map(|p| &p.upper)),
+            (false, p) => (&self.deep_contact.lower, p.as_ref().map(|p| &p.lower)),
+        };
+        other.as_ref().map(|c| c.q).or_else(|| own?.q_beyond_graze)
+    }
+
     /// The declared limits that hold: none for a continuous joint, whose
     /// `<limit>` values are ignored (J010).
     pub fn limits(&self) -> Option<[f64; 2]> {
@@ -1180,46 +1199,17 @@ impl JointContext<'_> {
                 }
             }
         }
-        let [lower_p, upper_p] = depths;
         if self.options.depth {
-            out.penetration = Some(Directions {
-                upper: upper_p,
-                lower: lower_p,
-            });
+            out.penetration = Some(depths.into());
         }
-        out.contact_class = Some(Directions {
-            upper: classes[1],
-            lower: classes[0],
-        });
-        out.certified = Directions {
-            upper: uncertified[1].is_none(),
-            lower: uncertified[0].is_none(),
-        };
-        let [lower_u, upper_u] = uncertified;
-        out.uncertified = Directions {
-            upper: upper_u,
-            lower: lower_u,
-        };
-        let [lower_b, upper_b] = blocked;
-        out.blocked_by = Directions {
-            upper: upper_b,
-            lower: lower_b,
-        };
-        let [lower_d, upper_d] = deep_contacts;
-        out.deep_contact = Directions {
-            upper: upper_d,
-            lower: lower_d,
-        };
-        let [lower_c, upper_c] = contacts;
+        out.contact_class = Some(classes.into());
+        out.certified = [uncertified[LOWER].is_none(), uncertified[UPPER].is_none()].into();
+        out.uncertified = uncertified.into();
+        out.blocked_by = blocked.into();
+        out.deep_contact = deep_contacts.into();
         out.free = Some(free);
-        out.first_contact = Directions {
-            upper: upper_c,
-            lower: lower_c,
-        };
-        out.status = Directions {
-            upper: status[1],
-            lower: status[0],
-        };
+        out.first_contact = contacts.into();
+        out.status = status.into();
         out.samples = self.world.pose_queries - q0;
         out.pair_tests = self.world.pair_tests - t0_tests;
         out.time_ms = t0.elapsed().as_secs_f64() * 1e3;

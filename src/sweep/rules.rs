@@ -324,7 +324,7 @@ pub fn diagnostics(asset: &Asset, report: &SweepReport) -> Vec<Diagnostic> {
                         asset,
                         s,
                         (c, blocker.as_ref()),
-                        deeper.as_ref().map(|d| d.q).or(depth.q_beyond_graze).unwrap_or(c.q),
+                        s.deeper_than_graze_at(dir == "upper").unwrap_or(c.q),
                         dir,
                     )),
                 ),

@@ -238,13 +238,12 @@ impl World {
                 })
                 .collect()
         };
-        for link_shape in built {
+        for (link, link_shape) in built.into_iter().enumerate() {
             let Some((vertices, triangles, closed, from_visual, shape)) = link_shape else {
                 shapes.push(None);
                 body_of.push(None);
                 continue;
             };
-            let link = shapes.len();
             let body = bodies.insert(RigidBodyBuilder::kinematic_position_based().build());
             let c = colliders.insert_with_parent(sensor(shape.clone()), body, &mut bodies);
             owner.insert(c, (link, Variant::Plain));
